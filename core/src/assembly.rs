@@ -1,0 +1,139 @@
+//! Step 10: footprint assembly (Knittel, Schilling, Strasser, "Texram", 1996): probe count
+//! N, level of detail, probe step and probe positions.
+
+use crate::cube;
+use crate::face::Face;
+use crate::flags::Flags;
+use crate::math::{self, Block, Real, Term};
+use crate::scalar::Scalar;
+
+/// The parameters footprint assembly needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Assembly<S> {
+    /// Probe count N, a power of two in [1, max_aniso].
+    pub probes: u32,
+    /// log2 N.
+    pub probes_log2: u32,
+    /// Level of detail in [0, log2(face_size)] (plain).
+    pub lod: S,
+    /// `(lambda1 / N) r1` in face units (plain): probe k sits at `uv + (2k + 1 - N) step`.
+    pub step: [S; 2],
+}
+
+/// The semi-axes in level-0 texels: `L = lambda face_size / 2` (exact: an exponent change).
+pub fn texels<S: Scalar>(axes: &Block<S, 2>, face_size_log2: u32) -> [Real<S>; 2] {
+    let exp = axes.exp.saturating_add(face_size_log2 as i32 - 1);
+    [Block { mantissa: [axes.mantissa[0]], exp }, Block { mantissa: [axes.mantissa[1]], exp }]
+}
+
+/// The larger of two reals (exact comparison).
+fn max_real<S: Scalar>(a: Real<S>, b: Real<S>) -> Real<S> {
+    if math::cmp_reals(&a, &b).is_lt() { b } else { a }
+}
+
+/// Step 10, N: the smallest power of two `p <= max_aniso` with `p max(L2, 1) >= max(L1, 1)`
+/// (no division); if none, N = max_aniso and `aniso_clamped`. Returns log2 N.
+pub fn probe_count_log2<S: Scalar>(l: &[Real<S>; 2], max_aniso_log2: u32, flags: &mut Flags) -> u32 {
+    let one = math::int_real::<S>(1);
+    let l1 = max_real(l[0], one);
+    let l2 = max_real(l[1], one);
+    for k in 0..=max_aniso_log2 {
+        if math::cmp_terms(l2.term(0).scaled(k as i32), l1.term(0)).is_ge() {
+            return k;
+        }
+    }
+    flags.insert(Flags::ANISO_CLAMPED);
+    max_aniso_log2
+}
+
+/// Step 10, lod: `log2(max(L2, L1 / max_aniso))`, 0 when the argument is under one texel,
+/// clamped to log2(face_size) (`lod_clamped` above). The integer part comes from the block
+/// exponent (the leading one), the fraction from [`Scalar::log2`].
+pub fn level_of_detail<S: Scalar>(
+    l: &[Real<S>; 2],
+    max_aniso_log2: u32,
+    face_size_log2: u32,
+    flags: &mut Flags,
+) -> S {
+    let minor = Block { mantissa: l[1].mantissa, exp: l[1].exp };
+    let major = Block { mantissa: l[0].mantissa, exp: l[0].exp.saturating_sub(max_aniso_log2 as i32) };
+    let arg = max_real(minor, major);
+    let one = math::int_real::<S>(1);
+    if math::cmp_reals(&arg, &one).is_le() {
+        return S::ZERO;
+    }
+    // arg = m 2^exp with m in [1/2, 1): log2 arg = (exp - 1) + log2(2m).
+    let integer = math::int_real::<S>(arg.exp.saturating_sub(1));
+    let lod = math::sum(&[integer.term(0), Term { wide: S::widen(S::log2(arg.m())), exp: 0 }], flags);
+    let top = math::int_real::<S>(face_size_log2 as i32).term(0);
+    if math::cmp_terms(lod, top).is_gt() {
+        flags.insert(Flags::LOD_CLAMPED);
+        return math::term_to_plain(top, flags);
+    }
+    math::term_to_plain(lod, flags)
+}
+
+/// Step 10: N, lod and the probe step `(lambda1 / N) r1` from the semi-axes and r1.
+pub fn assemble<S: Scalar>(
+    axes: &Block<S, 2>,
+    major: &[S; 2],
+    face_size_log2: u32,
+    max_aniso_log2: u32,
+    flags: &mut Flags,
+) -> Assembly<S> {
+    let l = texels(axes, face_size_log2);
+    let probes_log2 = probe_count_log2(&l, max_aniso_log2, flags);
+    let lod = level_of_detail(&l, max_aniso_log2, face_size_log2, flags);
+    let exp = axes.exp.saturating_sub(probes_log2 as i32);
+    let step = core::array::from_fn(|i| {
+        math::term_to_plain(math::product(axes.mantissa[0], exp, major[i], 0), flags)
+    });
+    Assembly { probes: 1 << probes_log2, probes_log2, lod, step }
+}
+
+/// The probe positions `uv + (k + 1/2 - N/2)(2 lambda1 / N) r1`, k = 0..N, each continued
+/// onto the neighbouring face when it leaves [-1, 1] (the inverse of method.md section 1,
+/// then face selection again). Equal weights.
+#[derive(Clone, Debug)]
+pub struct Probes<S> {
+    face: Face,
+    uv: [S; 2],
+    step: [S; 2],
+    count: u32,
+    next: u32,
+}
+
+impl<S: Scalar> Probes<S> {
+    /// The probes of a footprint centred at `uv` on `face`.
+    pub fn new(face: Face, uv: [S; 2], assembly: &Assembly<S>) -> Self {
+        Probes { face, uv, step: assembly.step, count: assembly.probes, next: 0 }
+    }
+}
+
+impl<S: Scalar> Iterator for Probes<S> {
+    type Item = (Face, [S; 2], Flags);
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.next >= self.count {
+            return None;
+        }
+        let offset = math::int_real::<S>(2 * self.next as i32 + 1 - self.count as i32);
+        self.next += 1;
+        let mut flags = Flags::NONE;
+        let uv: [S; 2] = core::array::from_fn(|i| {
+            let shifted = math::product(offset.m(), offset.exp, self.step[i], 0);
+            math::term_to_plain(math::sum(&[Term { wide: S::widen(self.uv[i]), exp: 0 }, shifted], &mut flags), &mut flags)
+        });
+        let one = math::int_real::<S>(1);
+        let inside = uv.iter().all(|c| {
+            let t = Term { wide: S::widen(*c), exp: 0 };
+            math::cmp_terms(t, one.term(0)).is_le() && math::cmp_terms(t, one.term(0).neg()).is_ge()
+        });
+        if inside {
+            return Some((self.face, uv, flags));
+        }
+        let r = cube::direction(self.face, uv, &mut flags);
+        let sample = cube::select_face(&r, &mut flags);
+        Some((sample.face, sample.uv, flags))
+    }
+}

@@ -1,0 +1,81 @@
+//! Steps 6-8: the footprint factor F = [rho D | B'], K12, K3 and K (eq. 3, 10-13).
+
+use crate::flags::Flags;
+use crate::math::{self, Block, Real, Term};
+use crate::scalar::Scalar;
+
+/// F = [rho D | B'] (2x4, row-major), one block exponent e (method.md 2b): K = F F^T.
+pub type Factor<S> = Block<S, 8>;
+
+/// The bump part of F's input: the projected bump derivatives and the scaled roughness.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BumpColumns<S> {
+    /// `M e1` and `M e2`: J (dv_r/dn) e_j, the columns of M [e1 e2].
+    pub m_e: [Block<S, 2>; 2],
+    /// `|n_I| (d1, d2, d3)`: the roughness factor B scaled by |n_I| (E = |n_I| [e1 e2]).
+    pub rough: Block<S, 3>,
+}
+
+/// Steps 6-7: `F = [rho D | B']` with `B' = M |n_I| [e1 e2] B`, B = [[d1, d2], [0, d3]], so
+/// `B'[:,0] = d1 M e1` and `B'[:,1] = d2 M e1 + d3 M e2` (times |n_I|). Without bump the
+/// last two columns are zero. Rounding: each entry's exact products summed, the eight
+/// entries normalised together and rounded once.
+pub fn footprint_factor<S: Scalar>(
+    d: &[Block<S, 2>; 2],
+    rho: &Real<S>,
+    bump: Option<&BumpColumns<S>>,
+    flags: &mut Flags,
+) -> Factor<S> {
+    let mut terms = [Term::ZERO; 8];
+    for row in 0..2 {
+        terms[row * 4] = math::product_of(rho, 0, &d[0], row);
+        terms[row * 4 + 1] = math::product_of(rho, 0, &d[1], row);
+        if let Some(b) = bump {
+            terms[row * 4 + 2] = math::product_of(&b.rough, 0, &b.m_e[0], row);
+            terms[row * 4 + 3] = math::sum(
+                &[math::product_of(&b.rough, 1, &b.m_e[0], row), math::product_of(&b.rough, 2, &b.m_e[1], row)],
+                flags,
+            );
+        }
+    }
+    math::normalise(terms, flags)
+}
+
+/// `K = [[a, b], [b, c]]` as exact wide sums (a, b, c), exponent 2e.
+pub type Covariance<S> = [Term<S>; 3];
+
+/// The outer products of F's columns `cols`: `sum F[:,j] F[:,j]^T`, exact.
+fn outer<S: Scalar>(f: &Factor<S>, cols: [usize; 2], flags: &mut Flags) -> Covariance<S> {
+    let p = |r: usize, s: usize, j: usize| math::product(f.mantissa[r * 4 + j], f.exp, f.mantissa[s * 4 + j], f.exp);
+    let entry = |r: usize, s: usize, flags: &mut Flags| math::sum(&[p(r, s, cols[0]), p(r, s, cols[1])], flags);
+    [entry(0, 0, flags), entry(0, 1, flags), entry(1, 1, flags)]
+}
+
+/// Step 6 (eq. 3): `K12 = rho^2 D D^T`, from F's first two columns, exact.
+pub fn k12<S: Scalar>(f: &Factor<S>, flags: &mut Flags) -> Covariance<S> {
+    outer(f, [0, 1], flags)
+}
+
+/// Step 7 (eq. 12): `K3 = B' B'^T`, from F's last two columns, exact.
+pub fn k3<S: Scalar>(f: &Factor<S>, flags: &mut Flags) -> Covariance<S> {
+    outer(f, [2, 3], flags)
+}
+
+/// Step 8 (eq. 13): `K = K12 + K3` (independent contributions), added exactly and rounded
+/// once into one block (a, b, c).
+pub fn covariance<S: Scalar>(k12: &Covariance<S>, k3: &Covariance<S>, flags: &mut Flags) -> Block<S, 3> {
+    let terms = core::array::from_fn(|i| math::sum(&[k12[i], k3[i]], flags));
+    math::normalise(terms, flags)
+}
+
+/// det K from its factor: the sum of F's six squared 2x2 minors (method.md 3.6), with the
+/// minors exact, normalised together and rounded once, then squared and summed exactly.
+pub fn determinant<S: Scalar>(f: &Factor<S>, flags: &mut Flags) -> Real<S> {
+    const PAIRS: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];
+    let minors = PAIRS.map(|(i, j)| {
+        let p = |a: usize, b: usize| math::product(f.mantissa[a], f.exp, f.mantissa[b], f.exp);
+        math::sum(&[p(i, 4 + j), p(j, 4 + i).neg()], flags)
+    });
+    let minors = math::normalise(minors, flags);
+    math::real(math::dot(&minors, &minors, flags), flags)
+}

@@ -1,0 +1,153 @@
+//! Step 9: the eigen-decomposition of K (eq. 15-20), table-driven or exact.
+
+use crate::flags::Flags;
+use crate::math::{self, Block, Real, Vec3};
+use crate::scalar::Scalar;
+use crate::table::TableConstants;
+
+/// Eigenvalues (squared semi-axes) and the major unit vector.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Eigen<S> {
+    /// lambda1^2 = (a + c + q)/2.
+    pub lambda1_sq: Real<S>,
+    /// lambda2^2 = min(lambda1^2, max(0, det K / lambda1^2)).
+    pub lambda2_sq: Real<S>,
+    /// r1, the major unit vector (plain).
+    pub major: [S; 2],
+}
+
+/// The quantities of K the eigenvectors are read from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shape<S> {
+    /// b of K (with K's exponent).
+    pub b: Real<S>,
+    /// c - a, exact.
+    pub c_minus_a: Real<S>,
+    /// q = sqrt((c - a)^2 + 4 b^2), the floor root of the exact sum.
+    pub q: Real<S>,
+}
+
+/// How r1 is found: the paper's table ([`Table`]) or exactly ([`Exact`]).
+pub trait Eigenvectors: Copy + Default + Send + Sync + 'static {
+    /// Table size, or `None` for the exact mode.
+    const TABLE_SIZE: Option<usize>;
+    /// r1 from K's shape; only called when K is not isotropic.
+    fn major<S: Scalar>(shape: &Shape<S>, flags: &mut Flags) -> [S; 2];
+}
+
+/// The symmetric table of method.md step 9 with `T` entries over |alpha| in [0, 45].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Table<const T: usize>;
+
+/// The paper's table size.
+pub type DefaultTable = Table<10>;
+
+/// Exact eigenvectors: r1 = normalise (b, lambda1^2 - a) if c >= a, else (lambda1^2 - c, b).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Exact;
+
+/// The table index j of |alpha|: the number of k with `|2b| cos(2 g_k) > |c - a| sin(2 g_k)`,
+/// products exact, a tie going to the lower entry.
+pub fn table_index<S: Scalar, const T: usize>(shape: &Shape<S>) -> usize {
+    let consts = TableConstants::<T>::VALUES;
+    let abs = |r: &Real<S>| if r.m() < S::ZERO { r.term(0).neg() } else { r.term(0) };
+    // |2b| and |c - a| as exact terms; products with a plain constant stay exact.
+    let (two_b, d) = (abs(&shape.b).scaled(1), abs(&shape.c_minus_a));
+    let times = |t: math::Term<S>, m: S, c: S| math::Term::<S> { wide: S::mul_wide(m, c), exp: t.exp };
+    let (b_m, d_m) = (shape.b.m(), shape.c_minus_a.m());
+    let mut j = 0;
+    for k in 0..T - 1 {
+        let cos = S::from_q62(consts.split_cos[k]);
+        let sin = S::from_q62(consts.split_sin[k]);
+        let left = times(two_b, b_m, cos);
+        let right = times(d, d_m, sin);
+        // Signs: compare magnitudes (both constants are positive).
+        let left = if b_m < S::ZERO { left.neg() } else { left };
+        let right = if d_m < S::ZERO { right.neg() } else { right };
+        if math::cmp_terms(left, right).is_gt() {
+            j += 1;
+        }
+    }
+    j
+}
+
+impl<const T: usize> Eigenvectors for Table<T> {
+    const TABLE_SIZE: Option<usize> = Some(T);
+    fn major<S: Scalar>(shape: &Shape<S>, flags: &mut Flags) -> [S; 2] {
+        let consts = TableConstants::<T>::VALUES;
+        let j = table_index::<S, T>(shape).min(T - 1);
+        let (sin, cos) = (S::from_q62(consts.sin[j]), S::from_q62(consts.cos[j]));
+        // sign(alpha) = sign(b) sign(c - a), with sign(c - a) = + at c = a.
+        let d_nonneg = shape.c_minus_a.m() >= S::ZERO;
+        let negative = (shape.b.m() < S::ZERO) == d_nonneg;
+        let neg = |x: S, flags: &mut Flags| {
+            let (n, sat) = x.neg();
+            flags.raise_if(sat, Flags::SATURATED);
+            n
+        };
+        let sin_a = if negative && shape.b.m() != S::ZERO { neg(sin, flags) } else { sin };
+        if d_nonneg {
+            [sin_a, cos]
+        } else {
+            [cos, neg(sin_a, flags)]
+        }
+    }
+}
+
+impl Eigenvectors for Exact {
+    const TABLE_SIZE: Option<usize> = None;
+    fn major<S: Scalar>(shape: &Shape<S>, flags: &mut Flags) -> [S; 2] {
+        // lambda1^2 - a = (d + q)/2 and lambda1^2 - c = (q - d)/2, exact.
+        let d = shape.c_minus_a.term(0);
+        let q = shape.q.term(0);
+        let v = if shape.c_minus_a.m() >= S::ZERO {
+            [shape.b.term(0), math::sum(&[d, q], flags).scaled(-1)]
+        } else {
+            [math::sum(&[q, d.neg()], flags).scaled(-1), shape.b.term(0)]
+        };
+        let v = math::normalise(v, flags);
+        let len = math::sqrt_term(math::dot(&v, &v, flags), flags);
+        core::array::from_fn(|i| math::to_plain(&math::div(v.term(i), &len, flags), flags)[0])
+    }
+}
+
+/// The shape of K: b, c - a (exact) and q (floor root of the exact wide sum).
+pub fn shape<S: Scalar>(k: &Vec3<S>, flags: &mut Flags) -> Shape<S> {
+    let b = Block { mantissa: [k.mantissa[1]], exp: k.exp };
+    let c_minus_a = math::real(math::sum(&[k.term(2), k.term(0).neg()], flags), flags);
+    let q_sq = math::sum(
+        &[math::product_of(&c_minus_a, 0, &c_minus_a, 0), math::product_of(&b, 0, &b, 0).scaled(2)],
+        flags,
+    );
+    Shape { b, c_minus_a, q: math::sqrt_term(q_sq, flags) }
+}
+
+/// Step 9 (eq. 15-20): `lambda1^2 = (a + c + q)/2`, `lambda2^2 = min(lambda1^2, max(0,
+/// det K / lambda1^2))` with det K from factors (never `(a + c - q)/2`, which cancels);
+/// lambda1^2 = 0 gives lambda2^2 = 0 without dividing. r1 by `V`; K isotropic (c - a = 0
+/// and b = 0 exactly) gives r1 = (0, 1) and raises `isotropic`.
+pub fn eigen<S: Scalar, V: Eigenvectors>(k: &Vec3<S>, det: &Real<S>, flags: &mut Flags) -> Eigen<S> {
+    let sh = shape(k, flags);
+    let lambda1_sq = math::real(math::sum(&[k.term(0), k.term(2), sh.q.term(0)], flags).scaled(-1), flags);
+    let lambda2_sq = if lambda1_sq.is_zero() {
+        Real::ZERO
+    } else {
+        let q = math::div(det.term(0), &lambda1_sq, flags);
+        let q = if q.m() < S::ZERO { Real::ZERO } else { q };
+        if math::cmp_reals(&q, &lambda1_sq).is_gt() { lambda1_sq } else { q }
+    };
+    let major = if sh.c_minus_a.is_zero() && sh.b.is_zero() {
+        flags.insert(Flags::ISOTROPIC);
+        [S::ZERO, S::from_q62(1 << 62)]
+    } else {
+        V::major(&sh, flags)
+    };
+    Eigen { lambda1_sq, lambda2_sq, major }
+}
+
+/// The semi-axes (lambda1, lambda2) as one block: floor roots, normalised together.
+pub fn semi_axes<S: Scalar>(e: &Eigen<S>, flags: &mut Flags) -> Block<S, 2> {
+    let l1 = math::sqrt_term(e.lambda1_sq.term(0), flags);
+    let l2 = math::sqrt_term(e.lambda2_sq.term(0), flags);
+    math::normalise([l1.term(0), l2.term(0)], flags)
+}

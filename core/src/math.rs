@@ -1,0 +1,282 @@
+//! Block floating point on top of [`Scalar`]: the one module through which every stage
+//! computes (glam's `math.rs` lesson), so tests exercise what ships.
+//!
+//! A [`Block`] is `N` mantissas sharing one power-of-two exponent: value `m_i * 2^exp`.
+//! Normalised, its largest |mantissa| lies in [1/2, 1), or all are zero and `exp = 0`
+//! (method.md 2b, applied at every stage boundary). A [`Term`] is an exact wide value with
+//! an exponent. Rules, the same in every format and in RTL:
+//! - products of mantissas are exact (wide); a factor 2 is an exponent increment;
+//! - terms of a sum are aligned to the largest exponent among the nonzero terms by an
+//!   arithmetic (floor) shift of the wide values, then added exactly (saturating);
+//! - a group of wide results is normalised by one shift chosen from its largest magnitude
+//!   and rounded once (floor) to the format;
+//! - a divisor of zero gives the numerator's saturated sign (0 for 0/0) and `div_guard`.
+
+use crate::flags::Flags;
+use crate::scalar::Scalar;
+use core::cmp::Ordering;
+
+/// `N` mantissas with one shared exponent: value `mantissa[i] * 2^exp`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Block<S, const N: usize> {
+    /// The mantissas.
+    pub mantissa: [S; N],
+    /// The shared power-of-two exponent.
+    pub exp: i32,
+}
+
+/// One real number with its own exponent.
+pub type Real<S> = Block<S, 1>;
+/// A 3-vector with one exponent.
+pub type Vec3<S> = Block<S, 3>;
+
+/// An exact wide value with an exponent: value `wide * 2^exp`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Term<S: Scalar> {
+    /// The wide value.
+    pub wide: S::Wide,
+    /// Its exponent.
+    pub exp: i32,
+}
+
+impl<S: Scalar, const N: usize> Block<S, N> {
+    /// All zero.
+    pub const ZERO: Self = Block { mantissa: [S::ZERO; N], exp: 0 };
+
+    /// A block of plain values (exponent 0), not yet normalised.
+    pub const fn plain(mantissa: [S; N]) -> Self {
+        Block { mantissa, exp: 0 }
+    }
+
+    /// Whether every mantissa is zero.
+    pub fn is_zero(&self) -> bool {
+        self.mantissa.iter().all(|m| *m == S::ZERO)
+    }
+
+    /// Mantissa `i` widened, as a term.
+    pub fn term(&self, i: usize) -> Term<S> {
+        Term { wide: S::widen(self.mantissa[i]), exp: self.exp }
+    }
+
+    /// The block renormalised (method.md 2b); exact unless a mantissa had |m| >= 1.
+    pub fn normalised(&self, flags: &mut Flags) -> Self {
+        normalise(core::array::from_fn(|i| self.term(i)), flags)
+    }
+}
+
+impl<S: Scalar> Real<S> {
+    /// The single mantissa.
+    pub fn m(&self) -> S {
+        self.mantissa[0]
+    }
+}
+
+impl<S: Scalar> Term<S> {
+    /// Zero.
+    pub const ZERO: Self = Term { wide: S::WIDE_ZERO, exp: 0 };
+
+    /// `self * 2^k` (exact: an exponent change).
+    pub fn scaled(self, k: i32) -> Self {
+        Term { wide: self.wide, exp: self.exp.saturating_add(k) }
+    }
+
+    /// `-self`.
+    pub fn neg(self) -> Self {
+        Term { wide: S::wide_neg(self.wide), exp: self.exp }
+    }
+
+    /// Whether the value is zero.
+    pub fn is_zero(&self) -> bool {
+        self.wide == S::WIDE_ZERO
+    }
+}
+
+/// The exact product of mantissas `a * 2^ea` and `b * 2^eb`.
+pub fn product<S: Scalar>(a: S, ea: i32, b: S, eb: i32) -> Term<S> {
+    Term { wide: S::mul_wide(a, b), exp: ea.saturating_add(eb) }
+}
+
+/// The exact product of `a[i]` and `b[j]`.
+pub fn product_of<S: Scalar, const N: usize, const M: usize>(
+    a: &Block<S, N>,
+    i: usize,
+    b: &Block<S, M>,
+    j: usize,
+) -> Term<S> {
+    product(a.mantissa[i], a.exp, b.mantissa[j], b.exp)
+}
+
+/// The largest exponent among the nonzero terms (0 if all are zero).
+fn common_exp<S: Scalar>(terms: &[Term<S>]) -> i32 {
+    terms.iter().filter(|t| !t.is_zero()).map(|t| t.exp).max().unwrap_or(0)
+}
+
+/// `t`'s wide value at exponent `exp >= t.exp` (floor shift).
+fn aligned<S: Scalar>(t: &Term<S>, exp: i32) -> S::Wide {
+    if t.is_zero() {
+        return S::WIDE_ZERO;
+    }
+    S::wide_shift(t.wide, t.exp.saturating_sub(exp).max(-1024)).0
+}
+
+/// The sum of `terms`, aligned to their largest exponent (floor) and added exactly.
+pub fn sum<S: Scalar>(terms: &[Term<S>], flags: &mut Flags) -> Term<S> {
+    let exp = common_exp(terms);
+    let mut acc = S::WIDE_ZERO;
+    for t in terms {
+        let (s, sat) = S::wide_add(acc, aligned(t, exp));
+        flags.raise_if(sat, Flags::SATURATED);
+        acc = s;
+    }
+    Term { wide: acc, exp }
+}
+
+/// The exact dot product `a . b` of two blocks.
+pub fn dot<S: Scalar, const N: usize>(a: &Block<S, N>, b: &Block<S, N>, flags: &mut Flags) -> Term<S> {
+    let mut acc = S::WIDE_ZERO;
+    for i in 0..N {
+        let (s, sat) = S::wide_add(acc, S::mul_wide(a.mantissa[i], b.mantissa[i]));
+        flags.raise_if(sat, Flags::SATURATED);
+        acc = s;
+    }
+    Term { wide: acc, exp: a.exp.saturating_add(b.exp) }
+}
+
+/// Terms normalised into one block: aligned to a common exponent, shifted so the largest
+/// magnitude lies in [1/2, 1), rounded once (floor). All zero gives exponent 0.
+pub fn normalise<S: Scalar, const N: usize>(terms: [Term<S>; N], flags: &mut Flags) -> Block<S, N> {
+    let exp = common_exp(&terms);
+    let wide: [S::Wide; N] = core::array::from_fn(|i| aligned(&terms[i], exp));
+    let top = wide.iter().filter_map(|w| S::wide_log2(*w)).max();
+    let Some(top) = top else {
+        return Block::ZERO;
+    };
+    let shift = -(top + 1);
+    let mantissa = core::array::from_fn(|i| {
+        let (m, sat) = S::round(wide[i], shift);
+        flags.raise_if(sat, Flags::SATURATED);
+        m
+    });
+    Block { mantissa, exp: exp.saturating_sub(shift) }
+}
+
+/// One term normalised into a [`Real`].
+pub fn real<S: Scalar>(t: Term<S>, flags: &mut Flags) -> Real<S> {
+    normalise([t], flags)
+}
+
+/// The block's value `m * 2^exp` as a plain number of the format (saturating).
+pub fn to_plain<S: Scalar, const N: usize>(b: &Block<S, N>, flags: &mut Flags) -> [S; N] {
+    core::array::from_fn(|i| {
+        let (m, sat) = S::round(S::widen(b.mantissa[i]), b.exp);
+        flags.raise_if(sat, Flags::SATURATED);
+        m
+    })
+}
+
+/// A term as a plain number of the format (saturating, floor).
+pub fn term_to_plain<S: Scalar>(t: Term<S>, flags: &mut Flags) -> S {
+    let (m, sat) = S::round(t.wide, t.exp);
+    flags.raise_if(sat, Flags::SATURATED);
+    m
+}
+
+/// `a / b`, normalised: the numerator is first shifted into [1/4, 1/2) (exact, or floor
+/// when it was larger), the divisor is a normalised mantissa in [1/2, 1), so the quotient,
+/// truncated toward zero, lies in (1/4, 1) in every format. A zero divisor gives the
+/// numerator's saturated sign (0 for 0/0) and raises `div_guard` (method.md 2b).
+pub fn div<S: Scalar>(a: Term<S>, b: &Real<S>, flags: &mut Flags) -> Real<S> {
+    let Some(top) = S::wide_log2(a.wide) else {
+        if b.is_zero() {
+            flags.insert(Flags::DIV_GUARD);
+        }
+        return Real::ZERO;
+    };
+    let shift = -(top + 2);
+    let (num, sat) = S::wide_shift(a.wide, shift);
+    flags.raise_if(sat, Flags::SATURATED);
+    let exp = a.exp.saturating_sub(shift).saturating_sub(b.exp);
+    match S::div(num, b.m()) {
+        Some((q, sat)) => {
+            flags.raise_if(sat, Flags::SATURATED);
+            Block { mantissa: [q], exp }.normalised(flags)
+        }
+        None => {
+            flags.insert(Flags::DIV_GUARD);
+            flags.insert(Flags::SATURATED);
+            Block { mantissa: [S::saturated(a.wide < S::WIDE_ZERO)], exp: 0 }
+        }
+    }
+}
+
+/// `sqrt(t)` of a nonnegative term (floor; a negative one gives 0), normalised. An odd
+/// exponent is made even by doubling the wide value first (exact).
+pub fn sqrt_term<S: Scalar>(t: Term<S>, flags: &mut Flags) -> Real<S> {
+    // Bring the wide value into [1/8, 1) with an even exponent, so that its floor root
+    // lies in [1/2^1.5, 1) and keeps full precision in every format.
+    let Some(top) = S::wide_log2(t.wide) else {
+        return Real::ZERO;
+    };
+    let mut shift = -(top + 1);
+    if (t.exp.saturating_sub(shift)) % 2 != 0 {
+        shift -= 1;
+    }
+    let (wide, sat) = S::wide_shift(t.wide, shift);
+    flags.raise_if(sat, Flags::SATURATED);
+    let (root, sat) = S::sqrt(wide);
+    flags.raise_if(sat, Flags::SATURATED);
+    Block { mantissa: [root], exp: t.exp.saturating_sub(shift) / 2 }.normalised(flags)
+}
+
+/// Exact comparison of two terms' values.
+pub fn cmp_terms<S: Scalar>(a: Term<S>, b: Term<S>) -> Ordering {
+    let sign = |t: &Term<S>| {
+        if t.wide > S::WIDE_ZERO {
+            1
+        } else if t.wide < S::WIDE_ZERO {
+            -1
+        } else {
+            0
+        }
+    };
+    let (sa, sb) = (sign(&a), sign(&b));
+    if sa != sb || sa == 0 {
+        return sa.cmp(&sb);
+    }
+    // Same sign, both nonzero: compare magnitudes by leading bit, then exactly.
+    let (ma, mb) = (a.wide_log2_at(), b.wide_log2_at());
+    let by_magnitude = if ma != mb {
+        ma.cmp(&mb)
+    } else {
+        // Equal leading bits: shifting the larger exponent down to the smaller is exact.
+        let exp = a.exp.min(b.exp);
+        let wa = S::wide_shift(a.wide, a.exp - exp).0;
+        let wb = S::wide_shift(b.wide, b.exp - exp).0;
+        let (wa, wb) = if sa < 0 { (S::wide_neg(wa), S::wide_neg(wb)) } else { (wa, wb) };
+        wa.partial_cmp(&wb).unwrap_or(Ordering::Equal)
+    };
+    if sa < 0 { by_magnitude.reverse() } else { by_magnitude }
+}
+
+impl<S: Scalar> Term<S> {
+    /// `floor(log2 |value|)` (meaningful for nonzero terms).
+    fn wide_log2_at(&self) -> i32 {
+        S::wide_log2(self.wide).unwrap_or(i32::MIN / 2).saturating_add(self.exp)
+    }
+}
+
+/// Exact comparison of two reals' values.
+pub fn cmp_reals<S: Scalar>(a: &Real<S>, b: &Real<S>) -> Ordering {
+    cmp_terms(a.term(0), b.term(0))
+}
+
+/// A small integer as a real: mantissa `i / 2^bits` from a Q62 constant, exponent `bits`
+/// (exact for |i| < 2^Frac, so in every format with an integer bit or none).
+pub fn int_real<S: Scalar>(i: i32) -> Real<S> {
+    if i == 0 {
+        return Real::ZERO;
+    }
+    let bits = 32 - i.unsigned_abs().leading_zeros();
+    let q62 = (i as i64) << (62 - bits);
+    Block { mantissa: [S::from_q62(q62)], exp: bits as i32 }
+}

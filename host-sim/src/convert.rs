@@ -1,0 +1,155 @@
+//! Conversions between plain f64 values and the core's formats, by the documented
+//! normalisation (method.md 2b): each input vector becomes a block whose largest |mantissa|
+//! lies in [1/2, 1), its mantissas rounded to nearest into the format, its exponent exact.
+//! So any magnitude an f64 holds is accepted; what a format cannot hold saturates and
+//! raises `saturated`.
+
+use crate::fragment::{FootprintF64, FragmentF64};
+use fixed::traits::Fixed;
+use footprint_core::math::Block;
+use footprint_core::{F32Fast, Flags, Footprint, Fragment, Scalar};
+use glam::DVec3;
+
+/// A format the host can convert to and from f64.
+pub trait HostScalar: Scalar {
+    /// `x` rounded to nearest in the format, saturating (`true` when it saturated).
+    fn from_f64(x: f64) -> (Self, bool);
+    /// The value as f64 (exact for every format here but `F32Fast`'s and f32's rounding).
+    fn to_f64(self) -> f64;
+}
+
+impl HostScalar for f64 {
+    fn from_f64(x: f64) -> (Self, bool) {
+        (x, false)
+    }
+    fn to_f64(self) -> f64 {
+        self
+    }
+}
+
+impl HostScalar for f32 {
+    fn from_f64(x: f64) -> (Self, bool) {
+        (x as f32, false)
+    }
+    fn to_f64(self) -> f64 {
+        self as f64
+    }
+}
+
+impl HostScalar for F32Fast {
+    fn from_f64(x: f64) -> (Self, bool) {
+        (F32Fast(x as f32), false)
+    }
+    fn to_f64(self) -> f64 {
+        self.0 as f64
+    }
+}
+
+macro_rules! host_fixed {
+    ($($fixed:ident: $leq:ident),*) => {$(
+        impl<Frac: fixed::types::extra::$leq + Send + Sync + 'static> HostScalar for fixed::$fixed<Frac>
+        where
+            fixed::$fixed<Frac>: Fixed + Scalar,
+        {
+            fn from_f64(x: f64) -> (Self, bool) {
+                match Self::checked_from_num(x) {
+                    Some(v) => (v, false),
+                    None => (Self::saturating_from_num(x), true),
+                }
+            }
+            fn to_f64(self) -> f64 {
+                self.to_num::<f64>()
+            }
+        }
+    )*};
+}
+host_fixed!(FixedI16: LeEqU16, FixedI32: LeEqU32, FixedI64: LeEqU64);
+
+/// An f64 vector as a normalised block (all zero: exponent 0).
+pub fn block<S: HostScalar, const N: usize>(x: [f64; N], flags: &mut Flags) -> Block<S, N> {
+    let top = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if top == 0.0 || !top.is_finite() {
+        return Block { mantissa: x.map(|v| S::from_f64(v).0), exp: 0 };
+    }
+    let exp = frexp_exponent(top);
+    let mantissa = x.map(|v| {
+        let (m, sat) = S::from_f64(v * 2f64.powi(-exp));
+        flags.raise_if(sat, Flags::SATURATED);
+        m
+    });
+    Block { mantissa, exp }
+}
+
+/// The exponent e with `top = m 2^e`, m in [1/2, 1).
+fn frexp_exponent(top: f64) -> i32 {
+    let mut e = top.log2().floor() as i32 + 1;
+    // Correct the rounding of log2 at powers of two.
+    while top * 2f64.powi(-e) >= 1.0 {
+        e += 1;
+    }
+    while top * 2f64.powi(-e) < 0.5 {
+        e -= 1;
+    }
+    e
+}
+
+/// A block's values as f64.
+pub fn values<S: HostScalar, const N: usize>(b: &Block<S, N>) -> [f64; N] {
+    b.mantissa.map(|m| m.to_f64() * 2f64.powi(b.exp))
+}
+
+fn vec3(v: DVec3) -> [f64; 3] {
+    v.to_array()
+}
+
+/// log2 of a power of two, or `None`.
+pub fn log2_exact(x: u32) -> Option<u32> {
+    x.is_power_of_two().then(|| x.trailing_zeros())
+}
+
+/// A fragment in format `S`, with the flags its conversion raised (`saturated`). Fields of
+/// absent effects are zero (they reach no stage of a pipeline without that effect).
+/// `face_size` and `max_aniso` must be powers of two (checked by the callers).
+pub fn fragment<S: HostScalar>(f: &FragmentF64) -> (Fragment<S>, Flags) {
+    let mut flags = Flags::NONE;
+    let bump = f.bump;
+    // Absent, the rotation is never read: zeros keep the conversion from flagging 1.0 in
+    // formats without an integer bit.
+    let rotation = f.rotation.map_or([[0.0; 3]; 3], |a| a.transpose().to_cols_array_2d());
+    let plain = |x: f64, flags: &mut Flags| {
+        let (m, sat) = S::from_f64(x);
+        flags.raise_if(sat, Flags::SATURATED);
+        m
+    };
+    let rotation = rotation.map(|row| row.map(|x| plain(x, &mut flags)));
+    let frag = Fragment {
+        v: block(vec3(f.v), &mut flags),
+        dv_dx: block(vec3(f.dv_dx), &mut flags),
+        dv_dy: block(vec3(f.dv_dy), &mut flags),
+        n: block(vec3(f.n), &mut flags),
+        dn_dx: block(vec3(f.dn_dx), &mut flags),
+        dn_dy: block(vec3(f.dn_dy), &mut flags),
+        h: block(bump.map_or([0.0; 3], |b| vec3(b.h)), &mut flags),
+        b: block(bump.map_or([0.0; 2], |b| b.b), &mut flags),
+        rough: block(bump.map_or([0.0; 3], |b| b.rough), &mut flags),
+        rotation,
+        face_size_log2: log2_exact(f.face_size).unwrap_or(0),
+        max_aniso_log2: log2_exact(f.max_aniso).unwrap_or(0),
+        pixel_radius: block([f.pixel_radius], &mut flags),
+    };
+    (frag, flags)
+}
+
+/// The core's footprint in f64 face units, with the conversion's flags added.
+pub fn footprint_f64<S: HostScalar>(fp: &Footprint<S>, conversion: Flags) -> FootprintF64 {
+    FootprintF64 {
+        face: fp.face.code(),
+        uv: fp.uv.map(|x| x.to_f64()),
+        k: values(&fp.k),
+        axes: values(&fp.axes),
+        major: fp.major.map(|x| x.to_f64()),
+        probes: fp.assembly.probes,
+        lod: fp.assembly.lod.to_f64(),
+        flags: (fp.flags | conversion).0,
+    }
+}
