@@ -1,1 +1,10 @@
-//! End-to-end tests of the workspace.
+//! End-to-end and cross-crate tests of the workspace, linked once (one test binary).
+
+mod support;
+
+mod derivatives;
+mod flags;
+mod hard_cases;
+mod invariants;
+mod reduced;
+mod reference_agreement;

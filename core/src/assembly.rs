@@ -57,7 +57,8 @@ pub fn level_of_detail<S: Scalar>(
 ) -> S {
     let minor = Block { mantissa: l[1].mantissa, exp: l[1].exp };
     let major = Block { mantissa: l[0].mantissa, exp: l[0].exp.saturating_sub(max_aniso_log2 as i32) };
-    let arg = max_real(minor, major);
+    // The axes share one exponent: renormalise (exact) so the mantissa lies in [1/2, 1).
+    let arg = max_real(minor, major).normalised(flags);
     let one = math::int_real::<S>(1);
     if math::cmp_reals(&arg, &one).is_le() {
         return S::ZERO;

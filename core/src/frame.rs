@@ -7,10 +7,10 @@ use crate::scalar::Scalar;
 /// The frame `e1 = (h x n)/|h x n|`, `e2 = n x e1` of a unit normal n, and |n_I|.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Frame<S> {
-    /// e1, perpendicular to the plane of n and h ("east"); a plain unit vector.
-    pub e1: [S; 3],
-    /// e2 = n x e1, in the plane of n and h ("north"); a plain unit vector.
-    pub e2: [S; 3],
+    /// e1, perpendicular to the plane of n and h ("east"); a unit vector.
+    pub e1: Vec3<S>,
+    /// e2 = n x e1, in the plane of n and h ("north"); a unit vector.
+    pub e2: Vec3<S>,
     /// |n_I|.
     pub n_len: Real<S>,
 }
@@ -70,12 +70,12 @@ pub fn local_frame<S: Scalar>(n: &Vec3<S>, h: &Vec3<S>, flags: &mut Flags) -> Fr
     let c_len = math::sqrt_term(math::dot(&c, &c, flags), flags);
     let e1 = unit(&c, &c_len, flags);
     let n_len = math::sqrt_term(math::dot(n, n, flags), flags);
-    let e1_block = Block::plain(e1);
-    let e2 = unit(&math::normalise(cross(n, &e1_block, flags), flags), &n_len, flags);
+    let e2 = unit(&math::normalise(cross(n, &e1, flags), flags), &n_len, flags);
     Frame { e1, e2, n_len }
 }
 
-/// `x / len` as a plain vector (each component a truncated quotient).
-fn unit<S: Scalar>(x: &Vec3<S>, len: &Real<S>, flags: &mut Flags) -> [S; 3] {
-    core::array::from_fn(|i| math::to_plain(&math::div(x.term(i), len, flags), flags)[0])
+/// `x / len`: each component a truncated quotient, normalised together.
+fn unit<S: Scalar>(x: &Vec3<S>, len: &Real<S>, flags: &mut Flags) -> Vec3<S> {
+    let q: [Real<S>; 3] = core::array::from_fn(|i| math::div(x.term(i), len, flags));
+    math::normalise(q.map(|r| r.term(0)), flags)
 }

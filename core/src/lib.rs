@@ -28,7 +28,7 @@ pub mod scalar;
 pub mod table;
 
 pub use eigen::{DefaultTable, Exact, Table};
-pub use effects::{EffectSet, Effects, With};
+pub use effects::{Aperture, Curved, EffectSet, Effects, Full, With};
 pub use face::Face;
 pub use flags::Flags;
 pub use pipeline::{footprint, trace, Footprint, Fragment};

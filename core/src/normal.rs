@@ -22,8 +22,8 @@ pub fn perturbed_normal<S: Scalar>(
         math::sum(
             &[
                 n.term(k),
-                math::product(nb.mantissa[0], nb.exp, frame.e1[k], 0),
-                math::product(nb.mantissa[1], nb.exp, frame.e2[k], 0),
+                math::product_of(&nb, 0, &frame.e1, k),
+                math::product_of(&nb, 1, &frame.e2, k),
             ],
             flags,
         )

@@ -75,23 +75,22 @@ pub fn reflected_derivative<S: Scalar, E: Effects>(
     math::normalise(terms, flags)
 }
 
-/// Step 7 (eq. 10-12): `(dv_r/dn) w = 2 v (n.w) - 2 (v.n) w - 2 n (v.w)` for a plain
-/// direction w (a frame vector), n = n_mod. Rounding as [`reflected_derivative`].
+/// Step 7 (eq. 10-12): `(dv_r/dn) w = 2 v (n.w) - 2 (v.n) w - 2 n (v.w)` for a direction
+/// w (a frame vector), n = n_mod. Rounding as [`reflected_derivative`].
 pub fn bump_derivative<S: Scalar>(
     v: &Vec3<S>,
     n: &Vec3<S>,
-    w: &[S; 3],
+    w: &Vec3<S>,
     refl: &Reflection<S>,
     flags: &mut Flags,
 ) -> Vec3<S> {
-    let w = Block::plain(*w);
-    let n_w = math::real(math::dot(n, &w, flags), flags);
-    let v_w = math::real(math::dot(v, &w, flags), flags);
+    let n_w = math::real(math::dot(n, w, flags), flags);
+    let v_w = math::real(math::dot(v, w, flags), flags);
     let terms = core::array::from_fn(|k| {
         math::sum(
             &[
                 math::product_of(v, k, &n_w, 0).scaled(1),
-                math::product_of(&refl.v_dot_n, 0, &w, k).scaled(1).neg(),
+                math::product_of(&refl.v_dot_n, 0, w, k).scaled(1).neg(),
                 math::product_of(n, k, &v_w, 0).scaled(1).neg(),
             ],
             flags,

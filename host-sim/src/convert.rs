@@ -94,8 +94,15 @@ fn frexp_exponent(top: f64) -> i32 {
 }
 
 /// A block's values as f64.
+/// A block's values as f64; a value beyond f64's range becomes +-f64::MAX (the core has
+/// flagged `saturated` wherever that can happen in its plain outputs).
 pub fn values<S: HostScalar, const N: usize>(b: &Block<S, N>) -> [f64; N] {
-    b.mantissa.map(|m| m.to_f64() * 2f64.powi(b.exp))
+    b.mantissa.map(|m| {
+        let x = m.to_f64();
+        // Scale in two steps so that a large exponent cannot overflow before a small mantissa.
+        let half = b.exp / 2;
+        (x * 2f64.powi(half) * 2f64.powi(b.exp - half)).clamp(f64::MIN, f64::MAX)
+    })
 }
 
 fn vec3(v: DVec3) -> [f64; 3] {

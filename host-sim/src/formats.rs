@@ -4,7 +4,7 @@
 use crate::convert::{self, HostScalar};
 use crate::fragment::{FootprintF64, FragmentF64};
 use footprint_core::eigen::Eigenvectors;
-use footprint_core::{with_effects, EffectSet, Exact, Table};
+use footprint_core::{with_effects, EffectSet};
 
 /// A number format of the core.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, clap::ValueEnum)]
@@ -31,6 +31,36 @@ impl Format {
     /// Every format, in the order of reports.
     pub const ALL: [Format; 8] =
         [Format::F64, Format::F32, Format::F32fast, Format::I32f32, Format::I16f16, Format::I8f24, Format::I4f12, Format::I1f15];
+
+    /// Fraction bits of a block mantissa (floats: of the significand).
+    pub fn mantissa_bits(self) -> u32 {
+        match self {
+            Format::F64 => 52,
+            Format::F32 | Format::F32fast => 23,
+            Format::I32f32 => 32,
+            Format::I16f16 => 16,
+            Format::I8f24 => 24,
+            Format::I4f12 => 12,
+            Format::I1f15 => 15,
+        }
+    }
+
+    /// The unit in the last place of a block mantissa, `2^-mantissa_bits`.
+    pub fn resolution(self) -> f64 {
+        2f64.powi(-(self.mantissa_bits() as i32))
+    }
+
+    /// The largest plain value (uv, r1, lod) the format holds (floats: f64::MAX).
+    pub fn plain_max(self) -> f64 {
+        match self {
+            Format::F64 | Format::F32 | Format::F32fast => f64::MAX,
+            Format::I32f32 => 2f64.powi(31),
+            Format::I16f16 => 2f64.powi(15),
+            Format::I8f24 => 2f64.powi(7),
+            Format::I4f12 => 2f64.powi(3),
+            Format::I1f15 => 1.0,
+        }
+    }
 
     /// The name on the command line.
     pub fn name(self) -> &'static str {
@@ -89,28 +119,44 @@ pub fn effects_of(f: &FragmentF64) -> EffectSet {
     }
 }
 
+/// Runs `$body` with `$S` bound to the scalar type of the run-time [`Format`] `$format`.
+#[macro_export]
+macro_rules! with_format {
+    ($format:expr, $S:ident => $body:expr) => {{
+        use $crate::formats::Format;
+        match $format {
+            Format::F64 => { type $S = f64; $body }
+            Format::F32 => { type $S = f32; $body }
+            Format::F32fast => { type $S = $crate::footprint_core::F32Fast; $body }
+            Format::I32f32 => { type $S = $crate::fixed::types::I32F32; $body }
+            Format::I16f16 => { type $S = $crate::fixed::types::I16F16; $body }
+            Format::I8f24 => { type $S = $crate::fixed::types::I8F24; $body }
+            Format::I4f12 => { type $S = $crate::fixed::types::I4F12; $body }
+            Format::I1f15 => { type $S = $crate::fixed::types::I1F15; $body }
+        }
+    }};
+}
+
+/// Runs `$body` with `$V` bound to the eigenvector mode of the run-time [`TableMode`] `$mode`
+/// (a table size other than 16, 32, 64 means the default 10).
+#[macro_export]
+macro_rules! with_table {
+    ($mode:expr, $V:ident => $body:expr) => {{
+        use $crate::formats::TableMode;
+        match $mode {
+            TableMode::Table(16) => { type $V = $crate::footprint_core::Table<16>; $body }
+            TableMode::Table(32) => { type $V = $crate::footprint_core::Table<32>; $body }
+            TableMode::Table(64) => { type $V = $crate::footprint_core::Table<64>; $body }
+            TableMode::Exact => { type $V = $crate::footprint_core::Exact; $body }
+            TableMode::Table(_) => { type $V = $crate::footprint_core::Table<10>; $body }
+        }
+    }};
+}
+
 /// Runs the core in `format` with eigenvector `mode` and effect set `effects` on one
 /// fragment, returning the footprint in f64 face units.
 pub fn evaluate(f: &FragmentF64, effects: EffectSet, format: Format, mode: TableMode) -> FootprintF64 {
-    fn with_mode<S: HostScalar>(f: &FragmentF64, effects: EffectSet, mode: TableMode) -> FootprintF64 {
-        match mode {
-            TableMode::Table(16) => run::<S, Table<16>>(f, effects),
-            TableMode::Table(32) => run::<S, Table<32>>(f, effects),
-            TableMode::Table(64) => run::<S, Table<64>>(f, effects),
-            TableMode::Exact => run::<S, Exact>(f, effects),
-            TableMode::Table(_) => run::<S, Table<10>>(f, effects),
-        }
-    }
-    match format {
-        Format::F64 => with_mode::<f64>(f, effects, mode),
-        Format::F32 => with_mode::<f32>(f, effects, mode),
-        Format::F32fast => with_mode::<footprint_core::F32Fast>(f, effects, mode),
-        Format::I32f32 => with_mode::<fixed::types::I32F32>(f, effects, mode),
-        Format::I16f16 => with_mode::<fixed::types::I16F16>(f, effects, mode),
-        Format::I8f24 => with_mode::<fixed::types::I8F24>(f, effects, mode),
-        Format::I4f12 => with_mode::<fixed::types::I4F12>(f, effects, mode),
-        Format::I1f15 => with_mode::<fixed::types::I1F15>(f, effects, mode),
-    }
+    crate::with_format!(format, S => crate::with_table!(mode, V => run::<S, V>(f, effects)))
 }
 
 /// One fragment through the pipeline of effect set `effects` (dispatched at compile time).

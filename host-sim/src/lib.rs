@@ -1,7 +1,14 @@
 //! Host simulation of the footprint pipeline: the plain f64 reference, conversions between
 //! f64 and the core's formats, and the `footprint` command line.
 
+pub mod bounds;
+pub mod compare;
 pub mod convert;
+pub mod corpus;
+pub mod eval;
 pub mod formats;
 pub mod fragment;
 pub mod reference;
+
+pub use fixed;
+pub use footprint_core;

@@ -1,0 +1,136 @@
+//! Exhaustive sweeps where a domain is small (the cordic lesson): every 16-bit mantissa
+//! through the fixed-point primitives, every table bin against atan.
+
+use fixed::types::{I1F15, I4F12, I16F16};
+use footprint_core::eigen::{table_index, Shape};
+use footprint_core::math::{self, Block, Term};
+use footprint_core::scalar::LOD_FRAC_BITS;
+use footprint_core::{Flags, Scalar};
+
+macro_rules! per_format {
+    ($($module:ident: $t:ty, $int:ty;)*) => {$(
+        mod $module {
+            use super::*;
+            type S = $t;
+
+            /// log2(2m) for every mantissa m in [1/2, 1): floor of the true value to
+            /// LOD_FRAC_BITS bits, within one unit of that floor (the squarings round down).
+            #[test]
+            fn log2_fraction_every_mantissa() {
+                let frac = S::FRAC_NBITS;
+                let unit = 2f64.powi(-(LOD_FRAC_BITS.min(frac) as i32));
+                for bits in (1 << (frac - 1))..(1i64 << frac) {
+                    let m = S::from_bits(bits as $int);
+                    let got = <S as Scalar>::log2(m).to_num::<f64>();
+                    let want = (2.0 * m.to_num::<f64>()).log2();
+                    assert!(got <= want + 1e-12 && want - got < 2.0 * unit, "m = {m}: {got} vs {want}");
+                    assert_eq!(got % unit, 0.0, "m = {m}: more bits than LOD_FRAC_BITS");
+                }
+            }
+
+            /// The floor square root of every nonnegative wide value of a mantissa squared
+            /// and of its neighbours is exact.
+            #[test]
+            fn sqrt_is_floor_every_mantissa() {
+                let frac = S::FRAC_NBITS;
+                for bits in 0..=(<$int>::MAX as i64) {
+                    let x = S::from_bits(bits as $int);
+                    let (root, sat) = <S as Scalar>::sqrt(S::widen(x));
+                    let r = root.to_bits() as i128;
+                    let wide = (bits as i128) << frac;
+                    assert!(!sat && r * r <= wide && (r + 1) * (r + 1) > wide, "sqrt({x}) = {root}");
+                }
+            }
+
+            /// Division truncates toward zero and saturates, for every numerator against a
+            /// spread of divisors.
+            #[test]
+            fn div_truncates_toward_zero() {
+                let frac = S::FRAC_NBITS;
+                for den in [1i64, 3, 255, 1 << (frac - 1), (1 << frac) - 1] {
+                    let d = S::from_bits(den as $int);
+                    for num in (<$int>::MIN as i64..=<$int>::MAX as i64).step_by(7) {
+                        let wide = (num as i128) << frac;
+                        let (q, sat) = <S as Scalar>::div(wide, d).unwrap();
+                        let exact = (num as i128 * (1i128 << frac)) / den as i128;
+                        let clamped = exact.clamp(<$int>::MIN as i128, <$int>::MAX as i128);
+                        assert_eq!((q.to_bits() as i128, sat), (clamped, exact != clamped), "{num}/{den}");
+                    }
+                }
+                assert!(<S as Scalar>::div(1, S::ZERO).is_none());
+            }
+
+            /// Normalising any single mantissa lands in [1/2, 1); it is exact below 1 in
+            /// magnitude, and a floor (one unit of the shifted mantissa) above.
+            #[test]
+            fn normalise_every_mantissa() {
+                for bits in <$int>::MIN..=<$int>::MAX {
+                    let mut flags = Flags::NONE;
+                    let x = S::from_bits(bits);
+                    let b = Block::<S, 1>::plain([x]).normalised(&mut flags);
+                    let value = b.mantissa[0].to_num::<f64>() * 2f64.powi(b.exp);
+                    let x64 = x.to_num::<f64>();
+                    if x64.abs() < 1.0 {
+                        assert_eq!(value, x64, "{x}");
+                    } else {
+                        let unit = 2f64.powi(b.exp - S::FRAC_NBITS as i32);
+                        assert!(value <= x64 && x64 - value < unit, "{x}: {value}");
+                    }
+                    if bits != 0 {
+                        let m = b.mantissa[0].to_num::<f64>().abs();
+                        assert!((0.5..=1.0).contains(&m), "{x}: mantissa {m}");
+                    }
+                    assert_eq!(flags, Flags::NONE);
+                }
+            }
+        }
+    )*};
+}
+
+per_format! {
+    i1f15: I1F15, i16;
+    i4f12: I4F12, i16;
+}
+
+/// The table index of step 9 against atan for a 512 x 512 grid of (b, c - a) mantissas:
+/// j counts the split angles g_k below |alpha|, so it is the bin of |alpha| except exactly
+/// at a split (a tie goes to the lower entry).
+#[test]
+fn table_index_matches_atan() {
+    fn check<const T: usize>() {
+        let step = 45.0 / (T - 1) as f64;
+        for bi in -256i32..256 {
+            for di in -256i32..256 {
+                let b = Block { mantissa: [I16F16::from_num(bi) / 256], exp: 0 };
+                let d = Block { mantissa: [I16F16::from_num(di) / 256], exp: 0 };
+                let shape = Shape { b, c_minus_a: d, q: Block::ZERO };
+                let j = table_index::<I16F16, T>(&shape);
+                // |alpha| = atan2(|2b|, |c - a|) / 2 in degrees.
+                let alpha = (2.0 * (bi as f64).abs()).atan2((di as f64).abs()).to_degrees() / 2.0;
+                let want = ((alpha / step) + 0.5).floor() as usize;
+                let pos = alpha / step + 0.5;
+                let at_split = (pos - pos.round()).abs() < 1e-3;
+                assert!(j == want.min(T - 1) || at_split, "T={T} b={bi} d={di}: j {j} want {want} (alpha {alpha})");
+            }
+        }
+    }
+    check::<10>();
+    check::<16>();
+    check::<64>();
+}
+
+/// Exact term comparison agrees with f64 on a spread of values and exponents.
+#[test]
+fn term_comparison_is_exact() {
+    let values = [-3i64, -1, 0, 1, 2, 3, 1 << 20, -(1 << 20)];
+    for a in values {
+        for b in values {
+            for (ea, eb) in [(0, 0), (3, -2), (-40, 10), (7, 7)] {
+                let ta = Term::<I16F16> { wide: (a as i128) << 32, exp: ea };
+                let tb = Term::<I16F16> { wide: (b as i128) << 32, exp: eb };
+                let want = (a as f64 * 2f64.powi(ea)).partial_cmp(&(b as f64 * 2f64.powi(eb))).unwrap();
+                assert_eq!(math::cmp_terms(ta, tb), want, "{a}*2^{ea} vs {b}*2^{eb}");
+            }
+        }
+    }
+}

@@ -1,0 +1,49 @@
+//! D (eq. 1) of the core against central finite differences of the reference's face
+//! coordinates at neighbouring sub-pixel positions. Without bump: step 4 deliberately drops
+//! the bump's own curvature.
+
+use crate::support::fragments;
+use footprint_core::{Curved, EffectSet, Exact};
+use footprint_sim::convert::{self, HostScalar};
+use footprint_sim::formats::Format;
+use footprint_sim::fragment::FragmentF64;
+use footprint_sim::reference;
+use glam::DVec3;
+use proptest::prelude::*;
+
+/// The core's D columns (dv/dx and dv/dy of u and v), with its face.
+fn core_d<S: HostScalar>(f: &FragmentF64) -> (u8, [[f64; 2]; 2]) {
+    let (frag, _) = convert::fragment::<S>(f);
+    let t = footprint_core::trace::<S, Curved, Exact>(&frag);
+    (t.face.face.code(), [convert::values(&t.d[0]), convert::values(&t.d[1])])
+}
+
+/// (u, v) of the reflected ray at v + s dv, n + s dn, on the centre ray's face.
+fn uv_on(face: u8, v: DVec3, n: DVec3) -> Option<[f64; 2]> {
+    let (f, uv, _) = reference::select_face(reference::reflect(v, n));
+    (f == face).then_some(uv)
+}
+
+fn d_matches_finite_differences(format: Format) {
+    // The differences themselves err by about 1e-6; the format by its documented bound.
+    let Some(bounds) = footprint_sim::bounds::bounds(format) else { return };
+    let tol = (2.0 * bounds.axes_rel).max(1e-5);
+    let config = ProptestConfig { cases: 200, ..ProptestConfig::default() };
+    let effects = EffectSet { curvature: true, bump: false, rotation: false };
+    proptest!(config, |(f in fragments(effects))| {
+        let (face, d) = footprint_sim::with_format!(format, S => core_d::<S>(&f));
+        let h = 1e-4;
+        for (col, (dv, dn)) in [(f.dv_dx, f.dn_dx), (f.dv_dy, f.dn_dy)].into_iter().enumerate() {
+            // Never difference across a face change (method.md 3.2).
+            let (Some(p), Some(m)) = (uv_on(face, f.v + h * dv, f.n + h * dn), uv_on(face, f.v - h * dv, f.n - h * dn)) else {
+                continue;
+            };
+            let fd = [(p[0] - m[0]) / (2.0 * h), (p[1] - m[1]) / (2.0 * h)];
+            let scale = fd[0].hypot(fd[1]).max(d[col][0].hypot(d[col][1]));
+            let err = (fd[0] - d[col][0]).hypot(fd[1] - d[col][1]);
+            prop_assert!(err <= tol * scale + 1e-12, "column {col}: core {:?} vs differences {fd:?}", d[col]);
+        }
+    });
+}
+
+crate::format_tests!(d_matches_finite_differences);

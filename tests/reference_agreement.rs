@@ -1,0 +1,73 @@
+//! The core in every format against the plain f64 reference, within the documented bounds
+//! of `footprint_sim::bounds` (f64: about 1e-12 relative).
+
+use crate::support::{self, assert_well_formed, effect_sets, fragments};
+use footprint_core::Flags;
+use footprint_sim::bounds::{bounds, Bounds};
+use footprint_sim::fragment::{FootprintF64, FragmentF64};
+use footprint_sim::compare::compare;
+use footprint_sim::formats::Format;
+use footprint_sim::reference;
+use proptest::prelude::*;
+
+/// Whether the reference sits so close to `flag`'s threshold that the format's bounds allow
+/// either decision (anisotropy at max_aniso, lod at log2 face_size).
+fn marginal(flag: Flags, f: &FragmentF64, r: &FootprintF64, b: &Bounds) -> bool {
+    let texels = f.face_size as f64 / 2.0;
+    if flag == Flags::ANISO_CLAMPED {
+        let ratio = (r.axes[0] * texels).max(1.0) / (r.axes[1] * texels).max(1.0);
+        (ratio / f.max_aniso as f64 - 1.0).abs() <= 4.0 * b.axes_rel
+    } else if flag == Flags::LOD_CLAMPED {
+        (r.lod - f.face_size.trailing_zeros() as f64).abs() <= b.lod_abs + 4.0 * b.axes_rel
+    } else {
+        false
+    }
+}
+
+fn agrees_with_reference(format: Format) {
+    let config = ProptestConfig { cases: 400, ..ProptestConfig::default() };
+    proptest!(config, |(f in effect_sets().prop_flat_map(fragments))| {
+        let r = reference::footprint(&f);
+        let fp = support::core(&f, format);
+        assert_well_formed(&fp, &f, format, format.name());
+        let Some(b) = bounds(format) else { return Ok(()) };
+        let e = compare(&fp, &r);
+        if e.face_mismatch || fp.flags & Flags::SATURATED.0 != 0 {
+            return Ok(());
+        }
+        let differ = Flags(fp.flags ^ r.flags);
+        prop_assert!(
+            Flags::ALL.iter().all(|(flag, _)| !differ.contains(*flag) || marginal(*flag, &f, &r, &b)),
+            "flags {:?} vs reference {:?}", Flags(fp.flags).names().collect::<Vec<_>>(), Flags(r.flags).names().collect::<Vec<_>>()
+        );
+        prop_assert!(e.k_rel <= b.k_rel, "K rel {} > {}", e.k_rel, b.k_rel);
+        prop_assert!(e.axes_rel <= b.axes_rel, "axes rel {} > {}", e.axes_rel, b.axes_rel);
+        prop_assert!(e.uv_abs <= b.uv_abs, "uv {} > {}", e.uv_abs, b.uv_abs);
+        prop_assert!(e.lod_abs <= b.lod_abs, "lod {} > {}", e.lod_abs, b.lod_abs);
+        if let Some(angle) = e.angle_deg {
+            prop_assert!(angle <= b.angle_deg, "angle {} > {}", angle, b.angle_deg);
+        }
+        let unit = (fp.major[0].hypot(fp.major[1]) - 1.0).abs();
+        prop_assert!(unit <= b.unit_abs, "|r1| - 1 = {}", unit);
+    });
+}
+
+/// The core issue's worked example, every format within its bounds of the printed values.
+fn core_issue_example(format: Format) {
+    let mut f = support::fragment([100.0, 50.0, -800.0], [0.2, 0.1, 1.0]);
+    f.dn_dx = glam::DVec3::new(0.001, 0.0, 0.0);
+    f.dn_dy = glam::DVec3::new(0.0, 0.001, 0.0);
+    let fp = support::core(&f, format);
+    assert_well_formed(&fp, &f, format, format.name());
+    let Some(b) = bounds(format) else { return };
+    // Values printed in the issue (5 significant digits), independent of this code.
+    let close = |x: f64, want: f64, rel: f64| (x - want).abs() <= rel.max(5e-5) * want.abs();
+    assert_eq!(fp.face, 4);
+    assert!(close(fp.uv[0], 0.58451, b.uv_abs) && close(fp.uv[1], -0.29225, b.uv_abs), "{:?}", fp.uv);
+    assert!(close(fp.k[0], 1.8651e-5, b.k_rel) && close(fp.k[1], -2.6207e-6, b.k_rel) && close(fp.k[2], 1.4720e-5, b.k_rel), "{:?}", fp.k);
+    assert!(close(fp.axes[0], 4.4679e-3, b.axes_rel) && close(fp.axes[1], 3.6620e-3, b.axes_rel), "{:?}", fp.axes);
+    assert!(close(fp.major[0], 0.89443, 1e-3) && close(fp.major[1], -0.44721, 2e-3), "{:?}", fp.major);
+    assert_eq!((fp.probes, fp.lod, fp.flags), (2, 0.0, 0));
+}
+
+crate::format_tests!(agrees_with_reference, core_issue_example);

@@ -1,0 +1,116 @@
+//! Shared helpers: per-format test generation, strategies, and evaluation shortcuts.
+
+use footprint_core::EffectSet;
+use footprint_sim::formats::{self, Format, TableMode};
+use footprint_sim::fragment::{BumpF64, FootprintF64, FragmentF64};
+use glam::{DMat3, DQuat, DVec3};
+use proptest::prelude::*;
+
+/// Generates `#[test] fn $test()` calling `$test(Format::X)` in one module per format.
+#[macro_export]
+macro_rules! format_tests {
+    ($($test:ident),* $(,)?) => {
+        $crate::format_tests!(@formats [$($test),*]
+            f64 F64, f32 F32, f32fast F32fast, i32f32 I32f32, i16f16 I16f16, i8f24 I8f24, i4f12 I4f12, i1f15 I1f15);
+    };
+    (@formats $tests:tt $($module:ident $format:ident),*) => {
+        $(mod $module { $crate::format_tests!(@one $tests $format); })*
+    };
+    (@one [$($test:ident),*] $format:ident) => {
+        $(#[test] fn $test() { super::$test(footprint_sim::formats::Format::$format) })*
+    };
+}
+
+/// The core in `format` with exact eigenvectors and the effects the fragment calls for.
+pub fn core(f: &FragmentF64, format: Format) -> FootprintF64 {
+    formats::evaluate(f, formats::effects_of(f), format, TableMode::Exact)
+}
+
+/// The core in `format` with eigenvector `mode`, the effects the fragment calls for.
+pub fn core_with(f: &FragmentF64, format: Format, mode: TableMode) -> FootprintF64 {
+    formats::evaluate(f, formats::effects_of(f), format, mode)
+}
+
+/// A fragment with the eval defaults.
+pub fn fragment(v: [f64; 3], n: [f64; 3]) -> FragmentF64 {
+    FragmentF64::new(DVec3::from_array(v), DVec3::from_array(n))
+}
+
+/// Every output finite and inside the ranges of method.md (lod in [0, log2 face_size],
+/// 1 <= N <= max_aniso, lambda1 >= lambda2 >= 0, uv in [-1, 1], K positive semi-definite).
+/// f32fast's reciprocal errs by up to 12.5 %, so its uv may leave the face by that much;
+/// K is positive semi-definite within the rounding of its entries.
+pub fn assert_well_formed(fp: &FootprintF64, f: &FragmentF64, format: Format, what: &str) {
+    let uv_slack = if format == Format::F32fast { 0.15 } else { 0.0 };
+    let psd_slack = 8.0 * format.resolution();
+    let top_lod = (f.face_size.trailing_zeros() as f64).min(format.plain_max());
+    let all = fp.uv.iter().chain(&fp.k).chain(&fp.axes).chain(&fp.major).chain([&fp.lod]);
+    for x in all {
+        assert!(x.is_finite(), "{what}: non-finite output in {fp:?}");
+    }
+    assert!(fp.lod >= 0.0 && fp.lod <= top_lod, "{what}: lod {} outside [0, {top_lod}]", fp.lod);
+    assert!(fp.probes >= 1 && fp.probes <= f.max_aniso && fp.probes.is_power_of_two(), "{what}: N = {}", fp.probes);
+    assert!(fp.axes[0] >= fp.axes[1] && fp.axes[1] >= 0.0, "{what}: axes {:?}", fp.axes);
+    assert!(fp.uv.iter().all(|c| c.abs() <= 1.0 + uv_slack), "{what}: uv {:?}", fp.uv);
+    let (a, b, c) = (fp.k[0], fp.k[1], fp.k[2]);
+    assert!(a >= 0.0 && c >= 0.0, "{what}: K diagonal {a} {c}");
+    // PSD within rounding of the entries' own magnitude.
+    assert!(a * c - b * b >= -psd_slack * (a + c) * (a + c), "{what}: K indefinite {:?}", fp.k);
+    assert!(fp.face < 6, "{what}: face {}", fp.face);
+}
+
+/// A vector with components uniform in [-1, 1] scaled by 10^[lo, hi).
+pub fn vector(lo: f64, hi: f64) -> impl Strategy<Value = DVec3> {
+    (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64, lo..hi).prop_map(|(x, y, z, e)| DVec3::new(x, y, z) * 10f64.powf(e))
+}
+
+/// A rotation matrix.
+pub fn rotation() -> impl Strategy<Value = DMat3> {
+    (vector(0.0, 0.1), 0.0..std::f64::consts::TAU).prop_filter_map("axis", |(axis, angle)| {
+        (axis.length() > 1e-3).then(|| DMat3::from_quat(DQuat::from_axis_angle(axis.normalize(), angle)))
+    })
+}
+
+/// Fragments of scene-like shape with the effects of `effects`: a camera of focal
+/// distance 200..2000 pixels, a normal facing it, arbitrary group scales.
+pub fn fragments(effects: EffectSet) -> impl Strategy<Value = FragmentF64> {
+    let camera = (200.0..2000.0f64, -0.9..0.9f64, -0.9..0.9f64, -3.0..3.0f64, rotation());
+    let normal = (vector(0.0, 0.01), -3.0..3.0f64);
+    let curvature = (vector(-5.0, -1.0), vector(-5.0, -1.0));
+    let bump = (vector(-2.0, 2.0), -0.3..0.3f64, -0.3..0.3f64, 0.0..0.05f64, -0.02..0.02f64, 0.0..0.05f64);
+    let extras = (rotation(), 6u32..=11, prop_oneof![Just(1u32), Just(4), Just(16)], 0.5..1.5f64);
+    (camera, normal, curvature, bump, extras).prop_filter_map(
+        "normal facing the viewer",
+        move |((z0, x, y, scale, pose), (n, n_scale), (dnx, dny), (h, b1, b2, d1, d2, d3), (rot, fs, aniso, rho))| {
+            let v = DVec3::new(x * z0, y * z0, -z0);
+            if n.length() < 1e-3 {
+                return None;
+            }
+            let n = if n.dot(v) > 0.0 { -n } else { n };
+            let s = 10f64.powf(scale);
+            let ns = 10f64.powf(n_scale);
+            let mut f = FragmentF64::new(pose * v * s, pose * n * ns);
+            f.dv_dx = pose * DVec3::X * s;
+            f.dv_dy = pose * DVec3::Y * s;
+            if effects.curvature {
+                f.dn_dx = pose * dnx * ns;
+                f.dn_dy = pose * dny * ns;
+            }
+            if effects.bump {
+                f.bump = Some(BumpF64 { h, b: [b1, b2], rough: [d1, d2, d3] });
+            }
+            if effects.rotation {
+                f.rotation = Some(rot);
+            }
+            f.face_size = 1 << fs;
+            f.max_aniso = aniso;
+            f.pixel_radius = rho;
+            Some(f)
+        },
+    )
+}
+
+/// Every effect set.
+pub fn effect_sets() -> impl Strategy<Value = EffectSet> {
+    (any::<bool>(), any::<bool>(), any::<bool>()).prop_map(|(curvature, bump, rotation)| EffectSet { curvature, bump, rotation })
+}
