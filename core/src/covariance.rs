@@ -44,21 +44,25 @@ pub fn footprint_factor<S: Scalar>(
 /// `K = [[a, b], [b, c]]` as exact wide sums (a, b, c), exponent 2e.
 pub type Covariance<S> = [Term<S>; 3];
 
-/// The outer products of F's columns `cols`: `sum F[:,j] F[:,j]^T`, exact.
-fn outer<S: Scalar>(f: &Factor<S>, cols: [usize; 2], flags: &mut Flags) -> Covariance<S> {
-    let p = |r: usize, s: usize, j: usize| math::product(f.mantissa[r * 4 + j], f.exp, f.mantissa[s * 4 + j], f.exp);
-    let entry = |r: usize, s: usize, flags: &mut Flags| math::sum(&[p(r, s, cols[0]), p(r, s, cols[1])], flags);
-    [entry(0, 0, flags), entry(0, 1, flags), entry(1, 1, flags)]
+/// `sum_j c_j c_j^T` of two columns `c_j = (u_j, v_j)` of F, exact.
+fn outer<S: Scalar>(cols: [(S, S); 2], exp: i32, flags: &mut Flags) -> Covariance<S> {
+    let [(u0, v0), (u1, v1)] = cols;
+    let mut entry = |a0: S, b0: S, a1: S, b1: S| {
+        math::sum(&[math::product(a0, exp, b0, exp), math::product(a1, exp, b1, exp)], flags)
+    };
+    [entry(u0, u0, u1, u1), entry(u0, v0, u1, v1), entry(v0, v0, v1, v1)]
 }
 
 /// Step 6 (eq. 3): `K12 = rho^2 D D^T`, from F's first two columns, exact.
 pub fn k12<S: Scalar>(f: &Factor<S>, flags: &mut Flags) -> Covariance<S> {
-    outer(f, [0, 1], flags)
+    let [u0, u1, _, _, v0, v1, _, _] = f.mantissa;
+    outer([(u0, v0), (u1, v1)], f.exp, flags)
 }
 
 /// Step 7 (eq. 12): `K3 = B' B'^T`, from F's last two columns, exact.
 pub fn k3<S: Scalar>(f: &Factor<S>, flags: &mut Flags) -> Covariance<S> {
-    outer(f, [2, 3], flags)
+    let [_, _, u2, u3, _, _, v2, v3] = f.mantissa;
+    outer([(u2, v2), (u3, v3)], f.exp, flags)
 }
 
 /// Step 8 (eq. 13): `K = K12 + K3` (independent contributions), added exactly and rounded
@@ -71,11 +75,19 @@ pub fn covariance<S: Scalar>(k12: &Covariance<S>, k3: &Covariance<S>, flags: &mu
 /// det K from its factor: the sum of F's six squared 2x2 minors (method.md 3.6), with the
 /// minors exact, normalised together and rounded once, then squared and summed exactly.
 pub fn determinant<S: Scalar>(f: &Factor<S>, flags: &mut Flags) -> Real<S> {
-    const PAIRS: [(usize, usize); 6] = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)];
-    let minors = PAIRS.map(|(i, j)| {
-        let p = |a: usize, b: usize| math::product(f.mantissa[a], f.exp, f.mantissa[b], f.exp);
-        math::sum(&[p(i, 4 + j), p(j, 4 + i).neg()], flags)
-    });
+    let [u0, u1, u2, u3, v0, v1, v2, v3] = f.mantissa;
+    let mut minor = |ui: S, vj: S, uj: S, vi: S| {
+        let (p, q) = (math::product(ui, f.exp, vj, f.exp), math::product(uj, f.exp, vi, f.exp));
+        math::sum(&[p, q.neg()], flags)
+    };
+    let minors = [
+        minor(u0, v1, u1, v0),
+        minor(u0, v2, u2, v0),
+        minor(u0, v3, u3, v0),
+        minor(u1, v2, u2, v1),
+        minor(u1, v3, u3, v1),
+        minor(u2, v3, u3, v2),
+    ];
     let minors = math::normalise(minors, flags);
     math::real(math::dot(&minors, &minors, flags), flags)
 }

@@ -33,7 +33,7 @@ fn signed<S: Scalar>(x: &Vec3<S>, i: usize, sign: i8) -> Term<S> {
 /// truncated). Raises `face_tie` when the two largest |components| are equal; r = 0 gives
 /// face +z, uv (0, 0) and `div_guard` (callers treat it as degenerate first).
 pub fn select_face<S: Scalar>(r: &Vec3<S>, flags: &mut Flags) -> FaceSample<S> {
-    let (x, y, z) = (magnitude(r.mantissa[0]), magnitude(r.mantissa[1]), magnitude(r.mantissa[2]));
+    let [x, y, z] = r.mantissa.map(magnitude);
     let major = if z >= y && z >= x {
         2
     } else if y >= x {
@@ -47,10 +47,11 @@ pub fn select_face<S: Scalar>(r: &Vec3<S>, flags: &mut Flags) -> FaceSample<S> {
         _ => (x, if y > z { y } else { z }),
     };
     flags.raise_if(largest == second && largest != S::WIDE_ZERO, Flags::FACE_TIE);
-    let face = Face::from_major(major, r.mantissa[major] < S::ZERO);
+    let major_value = r.at(major);
+    let face = Face::from_major(major, major_value < S::ZERO);
     let FaceAxes { s_axis, s_sign, t_axis, t_sign, .. } = face.axes();
-    let abs_major = Block { mantissa: [r.mantissa[major]], exp: r.exp };
-    let abs_major = if r.mantissa[major] < S::ZERO {
+    let abs_major = Block { mantissa: [major_value], exp: r.exp };
+    let abs_major = if major_value < S::ZERO {
         math::normalise([abs_major.term(0).neg()], flags)
     } else {
         abs_major
@@ -102,7 +103,7 @@ pub fn face_jacobian<S: Scalar>(sample: &FaceSample<S>, flags: &mut Flags) -> Fa
 pub fn project<S: Scalar>(jac: &FaceJacobian<S>, x: &Vec3<S>, flags: &mut Flags) -> Block<S, 2> {
     let FaceAxes { major, s_axis, s_sign, t_axis, t_sign } = jac.face.axes();
     let row = |axis: usize, sign: i8, coeff: S, flags: &mut Flags| {
-        math::sum(&[signed(x, axis, sign), math::product(coeff, 0, x.mantissa[major], x.exp)], flags)
+        math::sum(&[signed(x, axis, sign), math::product(coeff, 0, x.at(major), x.exp)], flags)
     };
     let j0x = math::normalise(
         [row(s_axis, s_sign, jac.major_coeff[0], flags), row(t_axis, t_sign, jac.major_coeff[1], flags)],
@@ -117,15 +118,20 @@ pub fn project<S: Scalar>(jac: &FaceJacobian<S>, x: &Vec3<S>, flags: &mut Flags)
 /// The inverse of section 1 for a probe that left its face:
 /// `r = sign(ma) e_m + s_i u e_i + s_j v e_j` (for +x: r = (1, -v, -u)), exact.
 pub fn direction<S: Scalar>(face: Face, uv: [S; 2], flags: &mut Flags) -> Vec3<S> {
-    let FaceAxes { major, s_axis, s_sign, t_axis, t_sign } = face.axes();
+    let FaceAxes { major, s_axis, s_sign, t_sign, .. } = face.axes();
     let one = math::int_real::<S>(if face.is_negative() { -1 } else { 1 });
     let coord = |x: S, sign: i8| {
         let t = Term { wide: S::widen(x), exp: 0 };
         if sign < 0 { t.neg() } else { t }
     };
-    let mut terms = [Term::ZERO; 3];
-    terms[major] = one.term(0);
-    terms[s_axis] = coord(uv[0], s_sign);
-    terms[t_axis] = coord(uv[1], t_sign);
+    let terms = core::array::from_fn(|axis| {
+        if axis == major {
+            one.term(0)
+        } else if axis == s_axis {
+            coord(uv[0], s_sign)
+        } else {
+            coord(uv[1], t_sign)
+        }
+    });
     math::normalise(terms, flags)
 }

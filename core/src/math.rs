@@ -53,9 +53,15 @@ impl<S: Scalar, const N: usize> Block<S, N> {
         self.mantissa.iter().all(|m| *m == S::ZERO)
     }
 
-    /// Mantissa `i` widened, as a term.
+    /// Mantissa `i` widened, as a term (zero for an index out of range: no panic path).
     pub fn term(&self, i: usize) -> Term<S> {
-        Term { wide: S::widen(self.mantissa[i]), exp: self.exp }
+        Term { wide: S::widen(self.at(i)), exp: self.exp }
+    }
+
+    /// Mantissa `i` (zero for an index out of range, so that indices computed from a face
+    /// table leave no panic path).
+    pub fn at(&self, i: usize) -> S {
+        self.mantissa.get(i).copied().unwrap_or(S::ZERO)
     }
 
     /// The block renormalised (method.md 2b); exact unless a mantissa had |m| >= 1.
@@ -103,7 +109,7 @@ pub fn product_of<S: Scalar, const N: usize, const M: usize>(
     b: &Block<S, M>,
     j: usize,
 ) -> Term<S> {
-    product(a.mantissa[i], a.exp, b.mantissa[j], b.exp)
+    product(a.at(i), a.exp, b.at(j), b.exp)
 }
 
 /// The largest exponent among the nonzero terms (0 if all are zero).

@@ -33,8 +33,6 @@ pub trait Scalar: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static 
     /// Whether the format is fixed point (bit-exact by definition).
     const IS_FIXED: bool;
 
-    /// `i` in the format; `true` when it saturated.
-    fn from_int(i: i32) -> (Self, bool);
     /// A constant given in Q62 (`bits / 2^62`), rounded to nearest (ties up).
     fn from_q62(bits: i64) -> Self;
     /// The largest value, negated when `negative`: the saturated quotient of method.md 2b.
@@ -78,9 +76,6 @@ macro_rules! impl_fixed {
             const WIDE_ZERO: i128 = 0;
             const IS_FIXED: bool = true;
 
-            fn from_int(i: i32) -> (Self, bool) {
-                <Self as Scalar>::round((i as i128) << (2 * Self::FRAC_NBITS), 0)
-            }
             fn from_q62(bits: i64) -> Self {
                 let frac = Self::FRAC_NBITS;
                 let wide = bits as i128;
@@ -108,6 +103,9 @@ macro_rules! impl_fixed {
                 a.to_bits() as i128 * b.to_bits() as i128
             }
             fn widen(a: Self) -> i128 {
+                // Block mantissas in [1/2, 1) need an integer bit: a format without one
+                // does not compile.
+                const { assert!(Frac::U32 < $bits, "a fixed format needs at least one integer bit") };
                 (a.to_bits() as i128) << Self::FRAC_NBITS
             }
             fn wide_add(a: i128, b: i128) -> (i128, bool) {
@@ -227,10 +225,6 @@ macro_rules! impl_float {
             const WIDE_ZERO: $raw = 0.0;
             const IS_FIXED: bool = false;
 
-            fn from_int(i: i32) -> (Self, bool) {
-                let $v = i as $raw;
-                ($make, false)
-            }
             fn from_q62(bits: i64) -> Self {
                 let $v: $raw = $q62(bits);
                 $make

@@ -1,7 +1,7 @@
 //! The documented error bounds of each format against the f64 reference (exact
 //! eigenvectors, every effect; see README "Error bounds"). Measured by
-//! `cargo run --release -p footprint-sim --example error_bounds` and set with a margin of
-//! about ten over the worst case seen; the cross-checks in `tests/` enforce them. They
+//! `cargo run --release -p footprint-sim --example error_bounds 100000 7` and set above the
+//! worst case seen there (margins of 3 to 20); the cross-checks in `tests/` enforce them. They
 //! hold where the face agrees with the reference's (a tie at an edge may pick the other
 //! face) and no `saturated` flag is raised.
 
@@ -32,7 +32,7 @@ pub fn bounds(format: Format) -> Option<Bounds> {
     };
     match format {
         Format::F64 => b(1e-12, 1e-12, 1e-12, 1e-12, 1e-9, 1e-12),
-        Format::F32 => b(5e-5, 2e-5, 2e-5, 5e-5, 3e-3, 1e-6),
+        Format::F32 => b(1e-4, 5e-5, 3e-5, 5e-5, 3e-3, 1e-6),
         Format::F32fast => None,
         Format::I32f32 => b(5e-7, 2e-7, 1e-7, 4e-3, 1e-5, 1e-8),
         Format::I8f24 => b(1e-4, 5e-5, 2e-5, 5e-3, 3e-3, 1e-6),

@@ -99,6 +99,9 @@ fn frexp_exponent(top: f64) -> i32 {
 pub fn values<S: HostScalar, const N: usize>(b: &Block<S, N>) -> [f64; N] {
     b.mantissa.map(|m| {
         let x = m.to_f64();
+        if x == 0.0 {
+            return 0.0;
+        }
         // Scale in two steps so that a large exponent cannot overflow before a small mantissa.
         let half = b.exp / 2;
         (x * 2f64.powi(half) * 2f64.powi(b.exp - half)).clamp(f64::MIN, f64::MAX)
