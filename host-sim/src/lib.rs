@@ -2,12 +2,16 @@
 //! f64 and the core's formats, and the `footprint` command line.
 
 pub mod bounds;
+pub mod bump;
 pub mod compare;
 pub mod convert;
 pub mod corpus;
+pub mod envmap;
 pub mod eval;
 pub mod formats;
 pub mod fragment;
+pub mod geometry;
+pub mod imaging;
 pub mod reference;
 
 pub use fixed;
