@@ -8,3 +8,4 @@ mod hard_cases;
 mod invariants;
 mod reduced;
 mod reference_agreement;
+mod stability;

@@ -13,6 +13,7 @@ pub mod fragment;
 pub mod geometry;
 pub mod imaging;
 pub mod reference;
+pub mod scene;
 
 pub use fixed;
 pub use footprint_core;
