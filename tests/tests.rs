@@ -9,3 +9,4 @@ mod invariants;
 mod reduced;
 mod reference_agreement;
 mod stability;
+mod scenes;

@@ -256,8 +256,8 @@ pub fn cmp_terms<S: Scalar>(a: Term<S>, b: Term<S>) -> Ordering {
     } else {
         // Equal leading bits: shifting the larger exponent down to the smaller is exact.
         let exp = a.exp.min(b.exp);
-        let wa = S::wide_shift(a.wide, a.exp - exp).0;
-        let wb = S::wide_shift(b.wide, b.exp - exp).0;
+        let wa = S::wide_shift(a.wide, a.exp.saturating_sub(exp)).0;
+        let wb = S::wide_shift(b.wide, b.exp.saturating_sub(exp)).0;
         let (wa, wb) = if sa < 0 { (S::wide_neg(wa), S::wide_neg(wb)) } else { (wa, wb) };
         wa.partial_cmp(&wb).unwrap_or(Ordering::Equal)
     };

@@ -17,7 +17,7 @@ pub use crate::effects::{Aperture, Curved, EffectSet, Effects, Full, With};
 /// One fragment's inputs, every vector a block (mantissas and one exponent each); the
 /// pipeline renormalises every block first, so any power-of-two scaling of the inputs is
 /// accepted. Fields of effects the pipeline lacks are ignored. `face_size_log2` and
-/// `max_aniso_log2` are taken as at most 30.
+/// `max_aniso_log2` are taken as at most 30 and 16.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Fragment<S> {
     /// View ray v.
@@ -229,9 +229,9 @@ pub fn trace<S: Scalar, E: Effects, V: Eigenvectors>(fragment: &Fragment<S>) -> 
 /// so that they cannot reach any stage.
 fn renormalised<S: Scalar, E: Effects>(f: &Fragment<S>, flags: &mut Flags) -> Fragment<S> {
     let mut g = *f;
-    // Bounded so that no shift or exponent can overflow (a 2^30-texel face is absurd).
+    // Bounded so that no shift, exponent or probe offset can overflow (absurd sizes anyway).
     g.face_size_log2 = f.face_size_log2.min(30);
-    g.max_aniso_log2 = f.max_aniso_log2.min(30);
+    g.max_aniso_log2 = f.max_aniso_log2.min(16);
     g.v = f.v.normalised(flags);
     g.dv_dx = f.dv_dx.normalised(flags);
     g.dv_dy = f.dv_dy.normalised(flags);

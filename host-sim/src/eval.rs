@@ -143,20 +143,19 @@ pub fn output_json(fp: &FootprintF64) -> serde_json::Value {
 /// keeping the numbering). Returns how many lines failed.
 pub fn run(input: impl BufRead, mut output: impl Write, engine: Engine) -> std::io::Result<usize> {
     let mut failed = 0;
-    for (i, line) in input.lines().enumerate() {
-        let line = match line {
-            Ok(l) => l,
+    for (i, bytes) in input.split(b'\n').enumerate() {
+        let bytes = bytes?;
+        let parsed = std::str::from_utf8(&bytes).map_err(|e| format!("not UTF-8: {e}"));
+        let line = match parsed {
+            Ok(l) if l.trim().is_empty() => continue,
+            Ok(l) => l.trim_end_matches('\r'),
             Err(e) => {
                 failed += 1;
-                let out = serde_json::json!({"line": i + 1, "error": format!("unreadable input: {e}")});
-                writeln!(output, "{out}")?;
-                break;
+                writeln!(output, "{}", serde_json::json!({"line": i + 1, "error": e}))?;
+                continue;
             }
         };
-        if line.trim().is_empty() {
-            continue;
-        }
-        let out = match parse_line(&line) {
+        let out = match parse_line(line) {
             Ok(parsed) => output_json(&evaluate(&parsed, engine)),
             Err(e) => {
                 failed += 1;

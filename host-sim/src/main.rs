@@ -2,7 +2,9 @@
 
 use clap::{Parser, Subcommand};
 use footprint_sim::eval::{self, Engine};
+use footprint_sim::demo;
 use footprint_sim::formats::{Format, TableMode};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Antialiased environment mapping (Schilling 2001): reference, simulator and test vectors.
@@ -34,6 +36,50 @@ enum Command {
         #[arg(long, conflicts_with_all = ["format", "table"])]
         reference: bool,
     },
+    /// Render one scene with every method and write images and a report.
+    Render {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Methods besides the ground truth, comma-separated: point, gpu, reference, core.
+        #[arg(long, value_delimiter = ',', value_parser = ["point", "gpu", "reference", "core"])]
+        method: Vec<String>,
+        /// Core formats for `core`, comma-separated (default: i16f16,i8f24,f32; quick: i16f16).
+        #[arg(long, value_enum, value_delimiter = ',')]
+        format: Vec<Format>,
+        /// Eigenvector tables for `core`, comma-separated: 10, 16, 32, 64, exact.
+        #[arg(long, value_delimiter = ',', value_parser = TableMode::parse)]
+        table: Vec<TableMode>,
+        /// Ground-truth rays per pixel, a square (default 1024; quick 64).
+        #[arg(long)]
+        spp: Option<u32>,
+        /// Also write per-pixel maps (lod, lambda1, lambda2 in texels, face, angle, probes)
+        /// of each footprint method as .npy arrays (row 0 at the top).
+        #[arg(long)]
+        dump: bool,
+        /// A small, fast run: a quarter of the resolution, 64 rays per pixel, one format.
+        #[arg(long)]
+        quick: bool,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Render every built-in scene (host-sim/scenes) and write images and report.md.
+    Demo {
+        /// Output folder.
+        #[arg(long, default_value = "out/demo")]
+        out: PathBuf,
+        /// A small, fast run: a quarter of the resolution, 64 rays per pixel, one format.
+        #[arg(long)]
+        quick: bool,
+        /// Also write the per-pixel maps as .npy arrays.
+        #[arg(long)]
+        dump: bool,
+    },
+}
+
+fn fail(e: String) -> ExitCode {
+    eprintln!("footprint: {e}");
+    ExitCode::from(1)
 }
 
 fn main() -> ExitCode {
@@ -51,6 +97,33 @@ fn main() -> ExitCode {
                     eprintln!("footprint eval: {e}");
                     ExitCode::from(1)
                 }
+            }
+        }
+        Command::Render { scene, method, format, table, spp, dump, quick, out } => {
+            let command = std::env::args().collect::<Vec<_>>().join(" ");
+            let result = demo::render_options(quick, method, format, table, spp)
+                .and_then(|opts| demo::load_worlds(&[scene], quick).map(|w| (opts, w)))
+                .and_then(|(opts, worlds)| demo::run(&worlds, &opts, &out, dump, &command));
+            match result {
+                Ok(()) => {
+                    println!("wrote {}", out.join("report.md").display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(e),
+            }
+        }
+        Command::Demo { out, quick, dump } => {
+            let command = std::env::args().collect::<Vec<_>>().join(" ");
+            let opts = if quick { footprint_sim::study::Options::quick() } else { footprint_sim::study::Options::full() };
+            let result = demo::builtin_scenes()
+                .and_then(|paths| demo::load_worlds(&paths, quick))
+                .and_then(|worlds| demo::run(&worlds, &opts, &out, dump, &command));
+            match result {
+                Ok(()) => {
+                    println!("wrote {}", out.join("report.md").display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(e),
             }
         }
     }

@@ -1,0 +1,73 @@
+//! `footprint render` and `footprint demo`: load and check every scene first, then run
+//! each scene's experiment with a progress bar and write the images and one report.
+
+use crate::formats::{Format, TableMode};
+use crate::imaging;
+use crate::report;
+use crate::scene;
+use crate::study::{self, Options};
+use crate::world::{self, World};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+
+/// The built-in scenes' folder.
+pub fn scenes_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
+}
+
+/// The built-in scene files, sorted by name.
+pub fn builtin_scenes() -> Result<Vec<PathBuf>, String> {
+    let dir = scenes_dir();
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+/// Loads and builds every scene before anything renders: one bad file stops the run.
+pub fn load_worlds(paths: &[PathBuf], quick: bool) -> Result<Vec<World>, String> {
+    paths.iter().map(|p| world::build(scene::load(p)?, if quick { 4 } else { 1 })).collect()
+}
+
+/// Runs `worlds` with `opts` and writes `out/report.md` and each scene's images.
+pub fn run(worlds: &[World], opts: &Options, out: &Path, dump: bool, command: &str) -> Result<(), String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut sections = String::new();
+    let mut rows = Vec::new();
+    for w in worlds {
+        let bar = ProgressBar::new_spinner().with_prefix(w.scene.name.clone());
+        bar.set_style(ProgressStyle::with_template("{prefix:>12} {spinner} {elapsed:>4} {msg}").unwrap_or_else(|_| ProgressStyle::default_spinner()));
+        let run = study::run(w, opts, &|step| bar.set_message(step.to_string()));
+        bar.finish_with_message("done");
+        sections.push_str(&report::write_scene(w, &run, out, dump)?);
+        rows.push(report::headline_row(w, &run));
+    }
+    let text = report::header(command, opts.ground_truth_spp, &rows) + &sections;
+    imaging::write_atomic(&out.join("report.md"), text.as_bytes())
+}
+
+/// Options for `render` from its flags.
+pub fn render_options(quick: bool, methods: Vec<String>, formats: Vec<Format>, tables: Vec<TableMode>, spp: Option<u32>) -> Result<Options, String> {
+    let mut o = if quick { Options::quick() } else { Options::full() };
+    if !methods.is_empty() {
+        o.methods = methods;
+    }
+    if !formats.is_empty() {
+        o.formats = formats;
+    }
+    if !tables.is_empty() {
+        o.tables = tables;
+    }
+    if let Some(spp) = spp {
+        let root = (spp as f64).sqrt().round() as u32;
+        if root * root != spp || spp == 0 || spp > 65536 {
+            return Err(format!("--spp must be a square number from 1 to 65536, not {spp}"));
+        }
+        o.ground_truth_spp = spp;
+        o.ladder.retain(|l| *l <= spp);
+    }
+    Ok(o)
+}
