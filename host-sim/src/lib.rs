@@ -12,6 +12,7 @@ pub mod eval;
 pub mod formats;
 pub mod fragment;
 pub mod geometry;
+pub mod hard;
 pub mod imaging;
 pub mod reference;
 pub mod render;

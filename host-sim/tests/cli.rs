@@ -123,3 +123,35 @@ fn any_magnitude_and_saturation() {
     assert!(out[0]["flags"].as_array().unwrap().iter().any(|f| f == "saturated"), "{}", out[0]);
     assert!(out[0]["k"].as_array().unwrap().iter().all(|x| x.is_number()), "{}", out[0]);
 }
+
+/// `footprint render --dump` writes each footprint method's maps as .npy arrays of the
+/// frame's shape, row 0 at the top, next to its images and the report.
+#[test]
+fn render_dump_writes_npy_maps() {
+    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("render-dump");
+    let _ = std::fs::remove_dir_all(&out);
+    let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/sphere.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_footprint"))
+        .args(["render", "--quick", "--spp", "4", "--method", "reference,gpu", "--dump", "--out"])
+        .arg(&out)
+        .arg(&scene)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let dir = out.join("sphere");
+    for method in ["schilling-f64", "gpu"] {
+        for (map, descr) in [("lod", "<f4"), ("lambda1", "<f4"), ("lambda2", "<f4"), ("face", "|u1"), ("angle", "<f4"), ("probes", "<i4")] {
+            let bytes = std::fs::read(dir.join(format!("{method}-{map}.npy"))).unwrap();
+            assert_eq!(&bytes[..6], b"\x93NUMPY");
+            let header_len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+            let header = std::str::from_utf8(&bytes[10..10 + header_len]).unwrap();
+            // The quick size: a quarter of 320 x 240.
+            assert!(header.contains(&format!("'descr': '{descr}'")) && header.contains("'shape': (60, 80)"), "{header}");
+            let item = if descr == "|u1" { 1 } else { 4 };
+            assert_eq!(bytes.len(), 10 + header_len + 60 * 80 * item);
+        }
+        assert!(dir.join(format!("{method}.png")).exists());
+    }
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("## sphere") && report.contains("aperture + curvature"), "{report}");
+}

@@ -1,0 +1,455 @@
+//! A fixed, deterministic batch of fragments run through `footprint-core` in several number
+//! formats, shared by the firmware images (Cortex-M4F, RV32IMAC under QEMU) and the host
+//! digest program, so that `firmware/run` can compare them line by line.
+//!
+//! - The batch ([`raw_fragment`]) is made with integer arithmetic only: splitmix64 draws
+//!   Q62 mantissas and block exponents; [`RawFragment::to`] turns the same integers into a
+//!   [`Fragment`] of any format with [`Scalar::from_q62`] (round to nearest to the format's
+//!   fraction bits), so every format sees the same fragments up to that rounding.
+//! - Each result is reduced to a 64-bit digest of every output field's raw bits
+//!   ([`digest`]): face, uv, K mantissas and exponent, axes, major, probe count, lod, probe
+//!   step, flags, and every probe position the result's probe iterator yields.
+//! - [`run`] prints `result FORMAT EFFECTS INDEX DIGEST` per fragment and, when the counter
+//!   counts, `cost FORMAT EFFECTS TARGET MEDIAN MIN MAX` per batch (instructions per fragment,
+//!   net of the empty measuring window), then `done`.
+#![no_std]
+#![forbid(unsafe_code)]
+#![warn(missing_docs, rust_2018_idioms)]
+
+use core::fmt::{self, Write};
+use core::hint::black_box;
+use fixed::types::{I16F16, I32F32, I8F24};
+use footprint_core::math::Block;
+use footprint_core::{Aperture, Effects, Footprint, Fragment, Scalar, Table, With};
+
+/// Fragments per batch.
+pub const N: usize = 64;
+/// The batch's seed.
+pub const SEED: u64 = 0x466f_6f74_7072_696e;
+/// Curvature and bump, no cube rotation.
+pub type CurvedBump = With<true, true, false>;
+/// The eigenvector mode of every run: the paper's 10-entry table.
+pub type Eig = Table<10>;
+
+/// 1 in Q62.
+const ONE: i64 = 1 << 62;
+/// 1/2 in Q62.
+const HALF: i64 = 1 << 61;
+
+/// splitmix64 (Steele, Lea, Flood 2014): the batch's only source of numbers.
+#[derive(Clone, Debug)]
+pub struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        mix(self.0)
+    }
+
+    /// A Q62 value uniform in [lo, hi) (`lo < hi`), by a 64x64 high product.
+    fn between(&mut self, lo: i64, hi: i64) -> i64 {
+        let span = (hi - lo) as u64;
+        lo + ((self.next_u64() as u128 * span as u128) >> 64) as i64
+    }
+
+    /// A Q62 value uniform in [-1, 1) times `scale` (a Q62 fraction).
+    fn signed(&mut self, scale: i64) -> i64 {
+        self.between(-scale, scale)
+    }
+
+    /// An integer uniform in [0, n).
+    fn below(&mut self, n: u32) -> i32 {
+        (((self.next_u64() >> 32) * n as u64) >> 32) as i32
+    }
+}
+
+/// The splitmix64 finaliser (a bijection of u64).
+pub const fn mix(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// A block as integers: Q62 mantissas (each in [-1, 1)) and the exponent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RawBlock<const K: usize> {
+    /// Mantissas in Q62.
+    pub q62: [i64; K],
+    /// The block exponent.
+    pub exp: i32,
+}
+
+impl<const K: usize> RawBlock<K> {
+    /// The block in format `S`, each mantissa rounded to nearest.
+    pub fn to<S: Scalar>(&self) -> Block<S, K> {
+        Block { mantissa: self.q62.map(S::from_q62), exp: self.exp }
+    }
+}
+
+/// One fragment of the batch, format-independent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RawFragment {
+    /// View ray: |z| dominant and negative.
+    pub v: RawBlock<3>,
+    /// dv/dx, about 2^-9 of v.
+    pub dv_dx: RawBlock<3>,
+    /// dv/dy, about 2^-9 of v.
+    pub dv_dy: RawBlock<3>,
+    /// Normal facing the viewer (+z dominant).
+    pub n: RawBlock<3>,
+    /// dn/dx, 2^-8 to 2^-11 of n.
+    pub dn_dx: RawBlock<3>,
+    /// dn/dy, 2^-8 to 2^-11 of n.
+    pub dn_dy: RawBlock<3>,
+    /// Bump main direction (x dominant, so never parallel to n).
+    pub h: RawBlock<3>,
+    /// Bump slope offsets, below 2^-5.
+    pub b: RawBlock<2>,
+    /// Roughness (d1, d2, d3), about 2^-7 to 2^-10.
+    pub rough: RawBlock<3>,
+    /// log2 face size.
+    pub face_size_log2: u32,
+    /// log2 maximum anisotropy.
+    pub max_aniso_log2: u32,
+    /// Pixel radius.
+    pub pixel_radius: RawBlock<1>,
+}
+
+/// Q62 fraction `num / den` (den a power of two is exact).
+const fn q(num: i64, den: i64) -> i64 {
+    ONE / den * num
+}
+
+/// Fragment `index` of the batch: its own splitmix64 stream, so fragments are independent of
+/// one another and of the order they are made in.
+pub fn raw_fragment(index: usize) -> RawFragment {
+    let mut r = SplitMix64(SEED ^ mix(index as u64 + 1));
+    let v_exp = 9 + r.below(3);
+    let v = RawBlock { q62: [r.signed(q(2, 5)), r.signed(q(2, 5)), -r.between(q(3, 5), ONE - 1)], exp: v_exp };
+    let small = q(1, 16);
+    let dv_dx = RawBlock { q62: [r.between(HALF, ONE - 1), r.signed(small), r.signed(small)], exp: v_exp - 9 };
+    let dv_dy = RawBlock { q62: [r.signed(small), r.between(HALF, ONE - 1), r.signed(small)], exp: v_exp - 9 - r.below(2) };
+    let n_exp = r.below(5) - 2;
+    let n = RawBlock { q62: [r.signed(q(3, 10)), r.signed(q(3, 10)), r.between(q(11, 20), ONE - 1)], exp: n_exp };
+    let dn_dx = RawBlock { q62: [r.signed(ONE - 1), r.signed(ONE - 1), r.signed(ONE - 1)], exp: n_exp - 8 - r.below(4) };
+    let dn_dy = RawBlock { q62: [r.signed(ONE - 1), r.signed(ONE - 1), r.signed(ONE - 1)], exp: n_exp - 8 - r.below(4) };
+    let h = RawBlock { q62: [r.between(HALF, ONE - 1), r.signed(HALF), r.signed(q(1, 4))], exp: 0 };
+    let b = RawBlock { q62: [r.signed(ONE - 1), r.signed(ONE - 1)], exp: -5 - r.below(3) };
+    let rough = RawBlock {
+        q62: [r.between(q(1, 4), ONE - 1), r.signed(q(1, 4)), r.between(q(1, 4), ONE - 1)],
+        exp: -7 - r.below(4),
+    };
+    RawFragment {
+        v,
+        dv_dx,
+        dv_dy,
+        n,
+        dn_dx,
+        dn_dy,
+        h,
+        b,
+        rough,
+        face_size_log2: 9,
+        max_aniso_log2: 4,
+        pixel_radius: RawBlock { q62: [HALF], exp: 1 },
+    }
+}
+
+impl RawFragment {
+    /// The fragment in format `S` (rotation: identity, unused by the effect sets run here).
+    pub fn to<S: Scalar>(&self) -> Fragment<S> {
+        let (one, zero) = (S::from_q62(ONE), S::ZERO);
+        Fragment {
+            v: self.v.to(),
+            dv_dx: self.dv_dx.to(),
+            dv_dy: self.dv_dy.to(),
+            n: self.n.to(),
+            dn_dx: self.dn_dx.to(),
+            dn_dy: self.dn_dy.to(),
+            h: self.h.to(),
+            b: self.b.to(),
+            rough: self.rough.to(),
+            rotation: [[one, zero, zero], [zero, one, zero], [zero, zero, one]],
+            face_size_log2: self.face_size_log2,
+            max_aniso_log2: self.max_aniso_log2,
+            pixel_radius: self.pixel_radius.to(),
+        }
+    }
+}
+
+/// A format the batch runs in: its label and the raw bits of a value.
+pub trait Format: Scalar {
+    /// Label in `result` and `cost` lines.
+    const LABEL: &'static str;
+    /// Whether results must equal the host's bit for bit.
+    const EXACT: bool;
+    /// The raw bits (fixed: the two's-complement word sign-extended; floats: `to_bits`).
+    fn raw(self) -> u64;
+}
+
+macro_rules! fixed_format {
+    ($($t:ty, $label:expr;)*) => {$(
+        impl Format for $t {
+            const LABEL: &'static str = $label;
+            const EXACT: bool = true;
+            fn raw(self) -> u64 {
+                self.to_bits() as i64 as u64
+            }
+        }
+    )*};
+}
+fixed_format! {
+    I16F16, "i16f16";
+    I8F24, "i8f24";
+    I32F32, "i32f32";
+}
+
+impl Format for f32 {
+    const LABEL: &'static str = "f32";
+    const EXACT: bool = false;
+    fn raw(self) -> u64 {
+        self.to_bits() as u64
+    }
+}
+
+impl Format for f64 {
+    const LABEL: &'static str = "f64";
+    const EXACT: bool = false;
+    fn raw(self) -> u64 {
+        self.to_bits()
+    }
+}
+
+/// A 64-bit running digest of words.
+struct Digest(u64);
+
+impl Digest {
+    fn word(&mut self, w: u64) {
+        self.0 = mix(self.0 ^ w).wrapping_add(0x9e37_79b9_7f4a_7c15);
+    }
+    fn int(&mut self, i: i64) {
+        self.word(i as u64);
+    }
+}
+
+/// The digest of every output field's raw bits, and of every probe position.
+pub fn digest<S: Format>(fp: &Footprint<S>) -> u64 {
+    let mut d = Digest(0x666f_6f74_7072_696e);
+    d.word(fp.face.code() as u64);
+    fp.uv.iter().for_each(|x| d.word(x.raw()));
+    fp.k.mantissa.iter().for_each(|x| d.word(x.raw()));
+    d.int(fp.k.exp as i64);
+    fp.axes.mantissa.iter().for_each(|x| d.word(x.raw()));
+    d.int(fp.axes.exp as i64);
+    fp.major.iter().for_each(|x| d.word(x.raw()));
+    d.word(fp.assembly.probes as u64);
+    d.word(fp.assembly.probes_log2 as u64);
+    d.word(fp.assembly.lod.raw());
+    fp.assembly.step.iter().for_each(|x| d.word(x.raw()));
+    d.word(fp.flags.0 as u64);
+    for (face, uv, flags) in fp.probes() {
+        d.word(face.code() as u64);
+        uv.iter().for_each(|x| d.word(x.raw()));
+        d.word(flags.0 as u64);
+    }
+    d.0
+}
+
+/// An instruction counter read around each fragment.
+pub trait Counter {
+    /// Whether the readings count instructions (false on the host: no `cost` lines).
+    const COUNTS: bool;
+    /// Called before each window (e.g. to reload a short down-counter).
+    fn arm(&mut self) {}
+    /// A raw reading.
+    fn read(&mut self) -> u32;
+    /// Instructions between two readings; `None` if the counter cannot tell (it wrapped).
+    fn instructions(&mut self, start: u32, end: u32) -> Option<u32>;
+}
+
+/// A counter that counts nothing (the host).
+pub struct NoCounter;
+
+impl Counter for NoCounter {
+    const COUNTS: bool = false;
+    fn read(&mut self) -> u32 {
+        0
+    }
+    fn instructions(&mut self, _: u32, _: u32) -> Option<u32> {
+        Some(0)
+    }
+}
+
+/// One line of output, formatted into a fixed buffer (no allocation).
+pub struct Line {
+    buf: [u8; 160],
+    len: usize,
+}
+
+impl Line {
+    /// An empty line.
+    pub const fn new() -> Self {
+        Line { buf: [0; 160], len: 0 }
+    }
+    /// The text so far.
+    pub fn as_str(&self) -> &str {
+        core::str::from_utf8(&self.buf[..self.len]).unwrap_or("?")
+    }
+}
+
+impl Default for Line {
+    fn default() -> Self {
+        Line::new()
+    }
+}
+
+impl Write for Line {
+    fn write_str(&mut self, s: &str) -> fmt::Result {
+        let end = self.len + s.len();
+        let dst = self.buf.get_mut(self.len..end).ok_or(fmt::Error)?;
+        dst.copy_from_slice(s.as_bytes());
+        self.len = end;
+        Ok(())
+    }
+}
+
+/// Formats one line (newline added) and hands it to `out`.
+fn emit(out: &mut dyn FnMut(&str), args: fmt::Arguments<'_>) {
+    let mut line = Line::new();
+    if line.write_fmt(args).is_err() || line.write_str("\n").is_err() {
+        out("error line too long\n");
+        return;
+    }
+    out(line.as_str());
+}
+
+/// The pipeline on `f`, between two readings: the call and its inputs and result pass
+/// through `black_box`, so the work stays inside the window; not inlined, so that nothing
+/// of the caller (the next fragment, the digest) is scheduled into it.
+#[inline(never)]
+fn measured<S: Scalar, E: Effects, C: Counter>(c: &mut C, f: &Fragment<S>) -> (Footprint<S>, Option<u32>) {
+    c.arm();
+    let t0 = c.read();
+    let fp = black_box(footprint_core::footprint::<S, E, Eig>(black_box(f)));
+    let t1 = c.read();
+    (fp, c.instructions(t0, t1))
+}
+
+/// The instructions of one window around `f`, the window's own included. Not inlined, so
+/// that every window has the same shape and nothing of the caller is scheduled into it.
+#[inline(never)]
+pub fn count<C: Counter>(c: &mut C, f: impl FnOnce()) -> Option<u32> {
+    c.arm();
+    let t0 = c.read();
+    f();
+    let t1 = c.read();
+    c.instructions(t0, t1)
+}
+
+/// The instructions of an empty window (the smallest of a few), subtracted from every cost.
+pub fn overhead<C: Counter>(c: &mut C) -> u32 {
+    let mut least = u32::MAX;
+    for _ in 0..8 {
+        least = least.min(count(c, || {}).unwrap_or(u32::MAX));
+    }
+    least
+}
+
+/// Prints `calibration TARGET nops DIFF`: the difference between a window of 2000 `nop`s
+/// and one of 1000 (each counted by the caller with [`count`]). The run script requires
+/// DIFF = 1000, which checks the counter and its conversion to instructions (the
+/// difference cancels whatever the compiler schedules into a window).
+pub fn calibration(target: &str, nops_1000: Option<u32>, nops_2000: Option<u32>, out: &mut dyn FnMut(&str)) {
+    match (nops_1000, nops_2000) {
+        (Some(a), Some(b)) => emit(out, format_args!("calibration {} nops {}", target, b.wrapping_sub(a))),
+        _ => emit(out, format_args!("calibration {} nops wrapped", target)),
+    }
+}
+
+/// Sorts a small array (insertion sort: no allocation, no panic path).
+fn sort(a: &mut [u32; N]) {
+    for i in 1..N {
+        let mut j = i;
+        while j > 0 && a[j - 1] > a[j] {
+            a.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+}
+
+/// Runs the batch in format `S` with effect set `E`: one `result` line per fragment, then
+/// (when the counter counts) one `cost` line. Returns whether every count was valid.
+pub fn batch<S: Format, E: Effects, C: Counter>(
+    c: &mut C,
+    effects: &str,
+    target: &str,
+    empty: u32,
+    out: &mut dyn FnMut(&str),
+) -> bool {
+    let mut costs = [0u32; N];
+    let mut valid = true;
+    for (i, cost) in costs.iter_mut().enumerate() {
+        let f = raw_fragment(i).to::<S>();
+        let (fp, insns) = measured::<S, E, C>(c, &f);
+        match insns {
+            Some(n) => *cost = n.saturating_sub(empty),
+            None => valid = false,
+        }
+        emit(out, format_args!("result {} {} {} {:016x}", S::LABEL, effects, i, digest(&fp)));
+    }
+    if C::COUNTS {
+        sort(&mut costs);
+        let median = (costs[N / 2 - 1] + costs[N / 2]) / 2;
+        if valid {
+            emit(out, format_args!("cost {} {} {} {} {} {}", S::LABEL, effects, target, median, costs[0], costs[N - 1]));
+        } else {
+            emit(out, format_args!("cost {} {} {} wrapped", S::LABEL, effects, target));
+        }
+    }
+    valid
+}
+
+/// Label of the aperture-only effect set.
+pub const APERTURE: &str = "aperture";
+/// Label of the curvature + bump effect set.
+pub const CURVED_BUMP: &str = "curvature+bump";
+
+/// Which formats an image runs (all, unless a build limits them).
+#[derive(Clone, Copy, Debug)]
+pub struct Formats {
+    /// f32 (hardware on the M4F, soft on RV32).
+    pub f32: bool,
+    /// f64 (soft on both targets).
+    pub f64: bool,
+}
+
+/// Every batch: both effect sets, every format; the `overhead` line, then `done`.
+/// Returns whether every count was valid.
+pub fn run<C: Counter>(c: &mut C, target: &str, formats: Formats, out: &mut dyn FnMut(&str)) -> bool {
+    let empty = if C::COUNTS { overhead(c) } else { 0 };
+    if C::COUNTS {
+        emit(out, format_args!("overhead {} {}", target, empty));
+    }
+    let mut ok = true;
+    ok &= batch::<I16F16, Aperture, C>(c, APERTURE, target, empty, out);
+    ok &= batch::<I8F24, Aperture, C>(c, APERTURE, target, empty, out);
+    ok &= batch::<I32F32, Aperture, C>(c, APERTURE, target, empty, out);
+    if formats.f32 {
+        ok &= batch::<f32, Aperture, C>(c, APERTURE, target, empty, out);
+    }
+    if formats.f64 {
+        ok &= batch::<f64, Aperture, C>(c, APERTURE, target, empty, out);
+    }
+    ok &= batch::<I16F16, CurvedBump, C>(c, CURVED_BUMP, target, empty, out);
+    ok &= batch::<I8F24, CurvedBump, C>(c, CURVED_BUMP, target, empty, out);
+    ok &= batch::<I32F32, CurvedBump, C>(c, CURVED_BUMP, target, empty, out);
+    if formats.f32 {
+        ok &= batch::<f32, CurvedBump, C>(c, CURVED_BUMP, target, empty, out);
+    }
+    if formats.f64 {
+        ok &= batch::<f64, CurvedBump, C>(c, CURVED_BUMP, target, empty, out);
+    }
+    out("done\n");
+    ok
+}
