@@ -209,7 +209,19 @@ fn table_angle_error(format: Format) {
     assert!(worst >= 2.0, "the sweep should meet the worst case, got {worst}");
 }
 
+/// Every fragment of the shared hard-case list (`footprint_sim::hard`, also the study's and
+/// the vectors' hard corpus) is well formed in every format and table.
+fn listed_hard_cases(format: Format) {
+    for case in footprint_sim::hard::cases() {
+        for mode in TableMode::ALL {
+            let fp = support::core_with(&case.fragment, format, mode);
+            assert_well_formed(&fp, &case.fragment, format, case.case);
+        }
+    }
+}
+
 crate::format_tests!(
+    listed_hard_cases,
     grazing_reflection,
     face_edges_and_corners,
     tiny_reflected_ray,

@@ -214,7 +214,34 @@ fn continuity(format: Format) {
     });
 }
 
+/// The clamping guards from both sides: an axis ratio just under and just over max_aniso,
+/// and a footprint just under and just over the whole face (lod = log2 face_size).
+fn clamps_from_both_sides(format: Format) {
+    proptest!(config(32), |(theta in 0.0..6.3f64, side in prop_oneof![Just(0.98), Just(1.02)], mode in 0..5usize)| {
+        // Axis ratio 16 * side with the minor axis at 2 texels: N = 16 unclamped below.
+        let (c, s) = (theta.cos(), theta.sin());
+        let texel = 256.0 * 2.0 / 512.0;
+        let mut f = FragmentF64::new(DVec3::new(0.0, 0.0, -256.0), DVec3::Z);
+        f.dv_dx = DVec3::new(c, s, 0.0) * 32.0 * side * texel;
+        f.dv_dy = DVec3::new(-s, c, 0.0) * 2.0 * texel;
+        let fp = check(&f, format, MODES[mode], "aniso clamp")?;
+        prop_assert_eq!(Flags(fp.flags).contains(Flags::ANISO_CLAMPED), side > 1.0);
+        prop_assert_eq!(fp.probes, 16);
+        // lod = log2(L2) = log2(512 * side): clamped to 9 only above.
+        let mut g = FragmentF64::new(DVec3::new(0.0, 0.0, -256.0), DVec3::Z);
+        g.dv_dx = DVec3::new(c, s, 0.0) * 512.0 * side * texel;
+        g.dv_dy = DVec3::new(-s, c, 0.0) * 512.0 * side * texel;
+        let gp = check(&g, format, MODES[mode], "lod clamp")?;
+        prop_assert_eq!(Flags(gp.flags).contains(Flags::LOD_CLAMPED), side > 1.0);
+        if format.plain_max() > 9.0 && bounds(format).is_some() {
+            let want = (512.0 * side).log2().min(9.0);
+            prop_assert!((gp.lod - want).abs() <= 1e-2, "lod {} vs {}", gp.lod, want);
+        }
+    });
+}
+
 crate::format_tests!(
+    clamps_from_both_sides,
     grazing,
     face_edges,
     vanishing_reflection,
