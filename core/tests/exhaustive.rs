@@ -134,3 +134,36 @@ fn term_comparison_is_exact() {
         }
     }
 }
+
+/// Regression from fuzzing (a planted `t.exp - exp` in the alignment was found in seconds):
+/// block exponents at the ends of i32 and every sign combination go through every stage
+/// without an overflow panic (this test runs with overflow checks on).
+#[test]
+fn extreme_exponents_do_not_overflow() {
+    use footprint_core::{Exact, Fragment, Full, Table};
+    let m = I16F16::from_bits(0x4000);
+    let neg = I16F16::from_bits(-0x6000);
+    for (i, &e) in [i32::MIN, i32::MIN + 1, -1, 0, 1, i32::MAX - 1, i32::MAX].iter().enumerate() {
+        for &f in &[i32::MIN, 0, i32::MAX] {
+            let v3 = |a: i32| Block { mantissa: [m, neg, m], exp: a };
+            let frag = Fragment {
+                v: v3(e),
+                dv_dx: v3(f),
+                dv_dy: v3(e.wrapping_add(i as i32)),
+                n: v3(f),
+                dn_dx: v3(e),
+                dn_dy: v3(f),
+                h: v3(e),
+                b: Block { mantissa: [m, neg], exp: f },
+                rough: v3(e),
+                rotation: [[m, neg, m], [neg, m, m], [m, m, neg]],
+                face_size_log2: u32::MAX,
+                max_aniso_log2: u32::MAX,
+                pixel_radius: Block { mantissa: [m], exp: f },
+            };
+            let fp = footprint_core::footprint::<I16F16, Full, Table<10>>(&frag);
+            assert!(fp.assembly.probes >= 1 && fp.probes().count() as u32 == fp.assembly.probes);
+            let _ = footprint_core::footprint::<I16F16, Full, Exact>(&frag);
+        }
+    }
+}
