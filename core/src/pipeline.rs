@@ -140,6 +140,7 @@ pub fn footprint<S: Scalar, E: Effects, V: Eigenvectors>(fragment: &Fragment<S>)
 /// degenerate (with `saturated`); the host rejects such inputs before.
 pub fn trace<S: Scalar, E: Effects, V: Eigenvectors>(fragment: &Fragment<S>) -> Trace<S> {
     let mut flags = Flags::NONE;
+    S::stage("0 input blocks");
     let f = renormalised::<S, E>(fragment, &mut flags);
     let fs = f.face_size_log2;
     let mut t = Trace {
@@ -166,12 +167,15 @@ pub fn trace<S: Scalar, E: Effects, V: Eigenvectors>(fragment: &Fragment<S>) -> 
     }
     // Steps 1-2.
     if E::BUMP {
+        S::stage("1 local frame");
         let fr = frame::local_frame(&f.n, &f.h, &mut flags);
+        S::stage("2 perturbed normal");
         t.normal = normal::perturbed_normal(&f.n, &fr, &f.b, &mut flags);
         t.frame = Some(fr);
     }
     let n = t.normal;
     // Steps 3-4.
+    S::stage("3 reflection");
     t.reflection = reflect::reflect(&f.v, &n, &mut flags);
     if t.reflection.ray.is_zero() {
         t.footprint = degenerate(fs, flags);
@@ -181,7 +185,9 @@ pub fn trace<S: Scalar, E: Effects, V: Eigenvectors>(fragment: &Fragment<S>) -> 
         reflect::reflected_derivative::<S, E>(&f.v, dv, &n, dn, &t.reflection, flags)
     };
     let mut ray = t.reflection.ray;
+    S::stage("4 derivatives");
     let mut dr = [derivative(&f.dv_dx, &f.dn_dx, &mut flags), derivative(&f.dv_dy, &f.dn_dy, &mut flags)];
+    S::stage("7 bump derivatives");
     let mut bump = t.frame.map(|fr| {
         [
             reflect::bump_derivative(&f.v, &n, &fr.e1, &t.reflection, &mut flags),
@@ -189,6 +195,7 @@ pub fn trace<S: Scalar, E: Effects, V: Eigenvectors>(fragment: &Fragment<S>) -> 
         ]
     });
     if E::ROTATION {
+        S::stage("rotation");
         let a = &f.rotation;
         ray = reflect::rotate(a, &ray, &mut flags);
         dr = dr.map(|x| reflect::rotate(a, &x, &mut flags));
@@ -198,10 +205,12 @@ pub fn trace<S: Scalar, E: Effects, V: Eigenvectors>(fragment: &Fragment<S>) -> 
     t.ray_derivatives = dr;
     t.bump_derivatives = bump;
     // Step 5.
+    S::stage("5 face and Jacobian");
     t.face = cube::select_face(&ray, &mut flags);
     let jac = cube::face_jacobian(&t.face, &mut flags);
     t.d = dr.map(|x| cube::project(&jac, &x, &mut flags));
     // Steps 6-8.
+    S::stage("6-8 F, K12, K3, K");
     let columns = match (bump, t.frame) {
         (Some(m), Some(fr)) => Some(BumpColumns {
             m_e: m.map(|x| cube::project(&jac, &x, &mut flags)),
@@ -216,10 +225,12 @@ pub fn trace<S: Scalar, E: Effects, V: Eigenvectors>(fragment: &Fragment<S>) -> 
     } else {
         math::normalise(k12, &mut flags)
     };
+    S::stage("9 eigen");
     t.det = covariance::determinant(&t.factor, &mut flags);
     // Steps 9-10.
     t.eigen = eigen::eigen::<S, V>(&k, &t.det, &mut flags);
     let axes = eigen::semi_axes(&t.eigen, &mut flags);
+    S::stage("10 assembly");
     let assembly = assembly::assemble(&axes, &t.eigen.major, fs, f.max_aniso_log2, &mut flags);
     t.footprint = Footprint { face: t.face.face, uv: t.face.uv, k, axes, major: t.eigen.major, assembly, flags };
     t

@@ -65,6 +65,11 @@ pub trait Scalar: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static 
     /// Fixed point keeps [`LOD_FRAC_BITS`] bits, floored, by the squaring recurrence
     /// (`t = m^2`; bit 1 and `m = t` if `t >= 1/2`, else bit 0 and `m = 2t`); floats compute it.
     fn log2(m: Self) -> Self;
+    /// Called by [`crate::pipeline::trace`] as each stage of method.md section 2 begins, so
+    /// that an instrumented format can attribute its operations (the host's op counter).
+    /// A no-op for every real format.
+    #[inline(always)]
+    fn stage(_name: &'static str) {}
 }
 
 macro_rules! impl_fixed {

@@ -1,6 +1,7 @@
 //! Host simulation of the footprint pipeline: the plain f64 reference, conversions between
 //! f64 and the core's formats, and the `footprint` command line.
 
+pub mod accuracy;
 pub mod bounds;
 pub mod bump;
 pub mod compare;
@@ -13,6 +14,7 @@ pub mod formats;
 pub mod fragment;
 pub mod geometry;
 pub mod hard;
+pub mod ops;
 pub mod imaging;
 pub mod reference;
 pub mod render;

@@ -63,6 +63,31 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// What accuracy costs: every format x table x effect set against the f64 reference on a
+    /// fixed corpus, with instructions per fragment (callgrind); writes accuracy.csv,
+    /// accuracy.md and pareto.svg.
+    Accuracy {
+        /// A small run (fewer fragments; costs for table 10 and I16F16 only).
+        #[arg(long)]
+        quick: bool,
+        /// Output folder.
+        #[arg(long, default_value = "out/accuracy")]
+        out: PathBuf,
+    },
+    /// (Internal) the loop `accuracy` measures under callgrind.
+    #[command(hide = true)]
+    Cost {
+        /// Format.
+        #[arg(value_enum)]
+        format: Format,
+        /// Table.
+        #[arg(value_parser = TableMode::parse)]
+        table: TableMode,
+        /// Effect set: aperture, +curvature, +bump, +rotation.
+        effects: String,
+        /// Fragments to evaluate.
+        count: usize,
+    },
     /// Render every built-in scene (host-sim/scenes) and write images and report.md.
     Demo {
         /// Output folder.
@@ -112,6 +137,21 @@ fn main() -> ExitCode {
                 Err(e) => fail(e),
             }
         }
+        Command::Accuracy { quick, out } => match footprint_sim::accuracy::run(quick, &out) {
+            Ok(md) => {
+                println!("{md}");
+                println!("wrote {}", out.join("accuracy.md").display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => fail(e),
+        },
+        Command::Cost { format, table, effects, count } => match footprint_sim::accuracy::effect_set(&effects) {
+            Some(set) => {
+                footprint_sim::accuracy::cost_loop(format, table, set, count);
+                ExitCode::SUCCESS
+            }
+            None => fail(format!("unknown effect set {effects:?}")),
+        },
         Command::Demo { out, quick, dump } => {
             let command = std::env::args().collect::<Vec<_>>().join(" ");
             let opts = if quick { footprint_sim::study::Options::quick() } else { footprint_sim::study::Options::full() };

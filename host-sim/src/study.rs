@@ -83,7 +83,8 @@ pub struct CoreErrors {
     pub lod: [f64; 3],
     /// Pixels whose integer mip level differs.
     pub level_changes: usize,
-    /// Major-axis angle error (degrees, mod 180) where lambda1/lambda2 >= 1.5: p99, max.
+    /// Major-axis angle error (degrees, mod 180) where lambda1/lambda2 >= 1.5 and the
+    /// reference lays more than one probe: p99, max.
     pub angle: [f64; 2],
     /// Pixels whose face differs.
     pub face_mismatches: usize,
@@ -154,7 +155,8 @@ fn core_errors(name: String, core: &Maps, reference: &Maps) -> CoreErrors {
         lods.push(dl);
         e.lod_error_map.push(dl);
         e.level_changes += usize::from(core.lod[i].floor() != reference.lod[i].floor());
-        let anisotropic = reference.lambda1[i] >= 1.5 * reference.lambda2[i];
+        // r1 steers the probes only where there is more than one (method.md step 10).
+        let anisotropic = reference.lambda1[i] >= 1.5 * reference.lambda2[i] && reference.probes[i] > 1;
         if anisotropic {
             let d = (core.angle[i] as f64 - reference.angle[i] as f64).rem_euclid(180.0);
             let d = d.min(180.0 - d);

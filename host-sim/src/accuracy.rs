@@ -1,0 +1,351 @@
+//! `footprint accuracy`: what accuracy costs. A fixed corpus (random fragments, every
+//! built-in scene's pixels, the hard cases), every format x table x effect set against the
+//! f64 reference, and the cost of each configuration in instructions per fragment
+//! (callgrind, repeatable) — written as CSV, a Markdown table and a Pareto plot (SVG).
+
+use crate::compare::{compare, quantile};
+use crate::convert::{self, HostScalar};
+use crate::corpus;
+use crate::demo;
+use crate::formats::{Format, TableMode};
+use crate::fragment::{FootprintF64, FragmentF64};
+use crate::hard;
+use crate::reference;
+use crate::render::{self, Params};
+use footprint_core::eigen::Eigenvectors;
+use footprint_core::{with_effects, EffectSet, Flags};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The effect sets of the study: each adds one stage to the previous.
+pub const EFFECT_SETS: [(&str, EffectSet); 4] = [
+    ("aperture", EffectSet { curvature: false, bump: false, rotation: false }),
+    ("+curvature", EffectSet { curvature: true, bump: false, rotation: false }),
+    ("+bump", EffectSet { curvature: true, bump: true, rotation: false }),
+    ("+rotation", EffectSet { curvature: true, bump: true, rotation: true }),
+];
+
+/// The corpus: fragments with the effect set each runs under.
+pub struct Corpus {
+    /// Random fragments per effect set of [`EFFECT_SETS`] (with the hard cases).
+    pub synthetic: Vec<Vec<FragmentF64>>,
+    /// Fragments from the built-in scenes' pixels, with each scene's effect set.
+    pub scenes: Vec<(FragmentF64, EffectSet)>,
+}
+
+/// Builds the corpus from `seed`: `count` random fragments per effect set, every
+/// `stride`-th hit pixel of each built-in scene at the quick size, and the hard cases.
+pub fn corpus(seed: u64, count: usize, stride: usize) -> Result<Corpus, String> {
+    let mut synthetic = Vec::new();
+    for (i, (_, set)) in EFFECT_SETS.iter().enumerate() {
+        let mut frags = corpus::random_fragments(seed + i as u64, count, *set);
+        frags.extend(hard::cases().into_iter().map(|c| c.fragment).filter(|f| crate::formats::effects_of(f) == *set));
+        synthetic.push(frags);
+    }
+    let mut scenes = Vec::new();
+    for world in demo::load_worlds(&demo::builtin_scenes()?, true)? {
+        let (w, h) = (world.camera.width, world.camera.height);
+        for i in (0..(w * h) as usize).step_by(stride.max(1)) {
+            let (x, y) = (i as u32 % w, i as u32 / w);
+            if let Some((f, _)) = render::fragment(&world, x, y, &Params::default()) {
+                scenes.push((f, world.effects));
+            }
+        }
+    }
+    Ok(Corpus { synthetic, scenes })
+}
+
+/// Accuracy of one configuration against the reference.
+#[derive(Clone, Debug, Default)]
+pub struct Accuracy {
+    /// Fragments compared.
+    pub fragments: usize,
+    /// lod error: max, p99, mean (levels).
+    pub lod: [f64; 3],
+    /// Fragments whose integer mip level differs.
+    pub level_changes: usize,
+    /// Major-axis angle error, degrees mod 180, where lambda1/lambda2 >= 1.5 and the
+    /// reference lays more than one probe (only then does r1 steer anything): p99, max.
+    pub angle: [f64; 2],
+    /// Relative axis-ratio error where the reference's lambda1 is at least one texel, p99.
+    pub ratio_p99: f64,
+    /// Share of fragments whose probe count differs.
+    pub probe_disagreement: f64,
+    /// Fragments whose face differs (counted, not dropped).
+    pub face_mismatches: usize,
+    /// K relative error where the reference's lambda1 is at least one texel, p99.
+    pub k_rel_p99: f64,
+    /// Share of fragments with each flag (bit order of method.md 2b).
+    pub flag_rates: [f64; 9],
+}
+
+/// The core's footprint of `f` in format `S` with eigenvectors `V` and effect set `e`.
+fn run_one<S: HostScalar, V: Eigenvectors>(f: &FragmentF64, e: EffectSet) -> FootprintF64 {
+    let (frag, flags) = convert::fragment::<S>(f);
+    with_effects!(e, E => convert::footprint_f64(&footprint_core::footprint::<S, E, V>(&frag), flags))
+}
+
+/// The accuracy of `format` and `mode` on `frags` (each with its effect set).
+pub fn accuracy(frags: &[(FragmentF64, EffectSet)], format: Format, mode: TableMode) -> Accuracy {
+    let mut a = Accuracy { fragments: frags.len(), ..Accuracy::default() };
+    let (mut lods, mut angles, mut ratios, mut ks) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut probes_differ = 0;
+    for (f, e) in frags {
+        let r = reference::footprint(f);
+        let fp = crate::with_format!(format, S => crate::with_table!(mode, V => run_one::<S, V>(f, *e)));
+        let err = compare(&fp, &r);
+        for (bit, rate) in a.flag_rates.iter_mut().enumerate() {
+            *rate += f64::from(u8::from(fp.flags & (1 << bit) != 0));
+        }
+        a.face_mismatches += usize::from(err.face_mismatch);
+        probes_differ += usize::from(err.probes_differ);
+        if Flags(r.flags).contains(Flags::DEGENERATE) {
+            continue;
+        }
+        lods.push(err.lod_abs);
+        a.level_changes += usize::from(fp.lod.floor() != r.lod.floor());
+        // Below one level-0 texel the footprint is floored away (lod 0, N 1): its K and
+        // direction are rounding noise that no output depends on (the paraboloid).
+        let resolvable = r.axes[0] * f.face_size as f64 / 2.0 >= 1.0;
+        if r.probes > 1 {
+            angles.extend(err.angle_deg);
+        }
+        if resolvable && err.k_rel.is_finite() {
+            ks.push(err.k_rel);
+        }
+        if resolvable && r.axes[1] > 0.0 && fp.axes[1] > 0.0 {
+            let (rr, fr) = (r.axes[0] / r.axes[1], fp.axes[0] / fp.axes[1]);
+            ratios.push((fr / rr - 1.0).abs());
+        }
+    }
+    let n = frags.len().max(1) as f64;
+    a.flag_rates.iter_mut().for_each(|r| *r /= n);
+    a.probe_disagreement = probes_differ as f64 / n;
+    let mean = if lods.is_empty() { 0.0 } else { lods.iter().sum::<f64>() / lods.len() as f64 };
+    a.lod = [quantile(&mut lods.clone(), 1.0), quantile(&mut lods, 0.99), mean];
+    a.angle = [quantile(&mut angles.clone(), 0.99), quantile(&mut angles, 1.0)];
+    a.ratio_p99 = quantile(&mut ratios, 0.99);
+    a.k_rel_p99 = quantile(&mut ks, 0.99);
+    a
+}
+
+/// One row of the study.
+pub struct Row {
+    /// Format.
+    pub format: Format,
+    /// Table mode.
+    pub mode: TableMode,
+    /// Effect set name (`scenes` for the scene corpus with each scene's own set).
+    pub effects: &'static str,
+    /// Accuracy.
+    pub accuracy: Accuracy,
+    /// Instructions per fragment (callgrind), if measured.
+    pub instructions: Option<f64>,
+}
+
+/// The CSV of the rows.
+pub fn csv(rows: &[Row]) -> String {
+    let mut s = String::from("format,table,effects,fragments,lod_max,lod_p99,lod_mean,level_changes,angle_p99_deg,angle_max_deg,ratio_p99,probe_disagreement,face_mismatches,k_rel_p99,saturated_rate,instructions_per_fragment\n");
+    for r in rows {
+        let a = &r.accuracy;
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{:e},{:e},{:e},{},{:e},{:e},{:e},{:e},{},{:e},{:e},{}",
+            r.format.name(),
+            r.mode.name(),
+            r.effects,
+            a.fragments,
+            a.lod[0],
+            a.lod[1],
+            a.lod[2],
+            a.level_changes,
+            a.angle[0],
+            a.angle[1],
+            a.ratio_p99,
+            a.probe_disagreement,
+            a.face_mismatches,
+            a.k_rel_p99,
+            a.flag_rates[0],
+            r.instructions.map_or(String::new(), |i| format!("{i:.0}"))
+        );
+    }
+    s
+}
+
+/// The Markdown table of the rows of one corpus.
+pub fn markdown(rows: &[Row]) -> String {
+    let mut s = String::from("| format | table | effects | lod err max | lod p99 | angle p99 (deg) | angle max | ratio err p99 | probes differ | faces differ | K rel p99 | saturated | instr./fragment |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for r in rows {
+        let a = &r.accuracy;
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:.4} | {:.4} | {:.3} | {:.3} | {:.2e} | {:.2}% | {} | {:.2e} | {:.2}% | {} |",
+            r.format.name(),
+            r.mode.name(),
+            r.effects,
+            a.lod[0],
+            a.lod[1],
+            a.angle[0],
+            a.angle[1],
+            a.ratio_p99,
+            100.0 * a.probe_disagreement,
+            a.face_mismatches,
+            a.k_rel_p99,
+            100.0 * a.flag_rates[0],
+            r.instructions.map_or("-".to_string(), |i| format!("{i:.0}"))
+        );
+    }
+    s
+}
+
+/// The cheapest row (by instructions) of the scene corpus meeting lod p99 < 0.1 and angle
+/// p99 < 1 degree.
+pub fn cheapest(rows: &[Row]) -> Option<&Row> {
+    rows.iter()
+        .filter(|r| r.effects == "scenes" && r.accuracy.lod[1] < 0.1 && r.accuracy.angle[0] < 1.0)
+        .filter(|r| r.instructions.is_some())
+        .min_by(|a, b| a.instructions.partial_cmp(&b.instructions).unwrap_or(std::cmp::Ordering::Equal))
+}
+
+/// The Pareto plot: angle error p99 against instructions per fragment on the scene corpus,
+/// one series per table size (SVG: plotters renders its text without a font file).
+pub fn plot(rows: &[Row], path: &Path) -> Result<(), String> {
+    use plotters::prelude::*;
+    let pts: Vec<&Row> = rows.iter().filter(|r| r.effects == "scenes" && r.instructions.is_some()).collect();
+    if pts.is_empty() {
+        return Ok(());
+    }
+    let xs: Vec<f64> = pts.iter().filter_map(|r| r.instructions).collect();
+    let ys: Vec<f64> = pts.iter().map(|r| r.accuracy.angle[0].max(1e-7)).collect();
+    let (x0, x1) = (xs.iter().cloned().fold(f64::INFINITY, f64::min) * 0.8, xs.iter().cloned().fold(0.0, f64::max) * 1.25);
+    let (y0, y1) = (ys.iter().cloned().fold(f64::INFINITY, f64::min) * 0.5, ys.iter().cloned().fold(0.0, f64::max) * 2.0);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption("Major-axis angle error p99 (scene corpus) against cost", ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(64)
+            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc("instructions per fragment (callgrind, x86_64)")
+            .y_desc("angle error p99 (degrees)")
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (i, mode) in TableMode::ALL.iter().enumerate() {
+            let colour = Palette99::pick(i).to_rgba();
+            let series: Vec<(f64, f64, &str)> = pts
+                .iter()
+                .filter(|r| r.mode == *mode)
+                .map(|r| (r.instructions.unwrap_or(1.0), r.accuracy.angle[0].max(1e-7), r.format.name()))
+                .collect();
+            chart
+                .draw_series(series.iter().map(|(x, y, _)| Circle::new((*x, *y), 5, colour.filled())))
+                .map_err(|e| e.to_string())?
+                .label(format!("table {}", mode.name()))
+                .legend(move |(x, y)| Circle::new((x, y), 5, colour.filled()));
+            chart
+                .draw_series(series.iter().map(|(x, y, n)| Text::new(n.to_string(), (*x, *y), ("sans-serif", 11))))
+                .map_err(|e| e.to_string())?;
+        }
+        chart.configure_series_labels().border_style(BLACK).background_style(WHITE).draw().map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    crate::imaging::write_atomic(path, svg.as_bytes())
+}
+
+/// The loop `footprint cost` runs under callgrind: `count` evaluations of a fixed batch of
+/// 64 random fragments, converted to the format before the loop.
+pub fn cost_loop(format: Format, mode: TableMode, effects: EffectSet, count: usize) {
+    fn inner<S: HostScalar, V: Eigenvectors>(effects: EffectSet, count: usize) {
+        let frags: Vec<_> = corpus::random_fragments(5, 64, effects).iter().map(|f| convert::fragment::<S>(f).0).collect();
+        for i in 0..count {
+            let f = &frags[i % frags.len()];
+            with_effects!(effects, E => { std::hint::black_box(footprint_core::footprint::<S, E, V>(std::hint::black_box(f))); });
+        }
+    }
+    crate::with_format!(format, S => crate::with_table!(mode, V => inner::<S, V>(effects, count)))
+}
+
+/// Instructions per fragment of a configuration: callgrind's instruction count of
+/// `footprint cost` at two loop counts, differenced (so start-up and set-up cancel).
+/// `None` if valgrind is not there.
+pub fn instructions(format: Format, mode: TableMode, effects: &str) -> Option<f64> {
+    let exe = std::env::current_exe().ok()?;
+    let run = |count: usize| -> Option<f64> {
+        let out = std::process::Command::new("valgrind")
+            .args(["--tool=callgrind", "--callgrind-out-file=/dev/null"])
+            .arg(&exe)
+            .args(["cost", format.name(), &mode.name(), effects, &count.to_string()])
+            .output()
+            .ok()?;
+        let text = String::from_utf8_lossy(&out.stderr);
+        let line = text.lines().find(|l| l.contains("Collected :"))?;
+        line.rsplit(':').next()?.trim().parse().ok()
+    };
+    let (a, b) = (run(64)?, run(320)?);
+    Some((b - a) / 256.0)
+}
+
+/// The effect set called `name` in [`EFFECT_SETS`].
+pub fn effect_set(name: &str) -> Option<EffectSet> {
+    EFFECT_SETS.iter().find(|(n, _)| *n == name).map(|(_, e)| *e)
+}
+
+/// Runs the study and writes `accuracy.csv`, `accuracy.md` and `pareto.svg` into `out`.
+/// Returns the Markdown text.
+pub fn run(quick: bool, out: &Path) -> Result<String, String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let (count, stride) = if quick { (200, 97) } else { (2000, 13) };
+    let corpus = corpus(2026, count, stride)?;
+    let formats: Vec<Format> = Format::ALL.to_vec();
+    let tables: Vec<TableMode> = TableMode::ALL.to_vec();
+    let mut rows = Vec::new();
+    // The scene corpus: each scene's own effect set; cost taken at the full set.
+    for &format in &formats {
+        for &mode in &tables {
+            let measured = !quick || mode == TableMode::Table(10) || format == Format::I16f16;
+            let instructions = if measured { instructions(format, mode, "+rotation") } else { None };
+            rows.push(Row { format, mode, effects: "scenes", accuracy: accuracy(&corpus.scenes, format, mode), instructions });
+        }
+    }
+    for (i, (name, set)) in EFFECT_SETS.iter().enumerate() {
+        let frags: Vec<_> = corpus.synthetic[i].iter().map(|f| (*f, *set)).collect();
+        for &format in &formats {
+            for &mode in &tables {
+                if quick && mode != TableMode::Table(10) {
+                    continue;
+                }
+                let instructions = if quick { None } else { instructions(format, mode, name) };
+                rows.push(Row { format, mode, effects: name, accuracy: accuracy(&frags, format, mode), instructions });
+            }
+        }
+    }
+    let scenes: Vec<Row> = rows.iter().filter(|r| r.effects == "scenes").map(clone_row).collect();
+    let synthetic: Vec<Row> = rows.iter().filter(|r| r.effects != "scenes").map(clone_row).collect();
+    let mut md = String::new();
+    let _ = writeln!(md, "Corpus: {} scene fragments (every {stride}th pixel of each built-in scene at the quick size, each with its scene's effect set), {count} random fragments per effect set plus the hard cases (seed 2026). Instructions per fragment: callgrind on this machine's x86_64 build, the full effect set for scene rows.\n", corpus.scenes.len());
+    let _ = writeln!(md, "### Scene corpus\n\n{}", markdown(&scenes));
+    match cheapest(&rows) {
+        Some(r) => {
+            let _ = writeln!(md, "Cheapest configuration with lod error p99 < 0.1 level and angle error p99 < 1 degree on the scene corpus: **{} with table {}** ({:.0} instructions per fragment).\n", r.format.name(), r.mode.name(), r.instructions.unwrap_or(0.0));
+        }
+        None => {
+            let _ = writeln!(md, "No measured configuration meets lod error p99 < 0.1 and angle error p99 < 1 degree.\n");
+        }
+    }
+    let _ = writeln!(md, "### Random and hard fragments, per effect set\n\n{}", markdown(&synthetic));
+    let _ = writeln!(md, "### Operations per stage (one fragment, table 10)\n\nCounted by an instrumented format; what any implementation of this representation pays (each rounding is a normalise-and-round of one value).\n\n{}", crate::ops::table());
+    crate::imaging::write_atomic(&out.join("accuracy.csv"), csv(&rows).as_bytes())?;
+    crate::imaging::write_atomic(&out.join("accuracy.md"), md.as_bytes())?;
+    plot(&rows, &out.join("pareto.svg"))?;
+    Ok(md)
+}
+
+fn clone_row(r: &Row) -> Row {
+    Row { format: r.format, mode: r.mode, effects: r.effects, accuracy: r.accuracy.clone(), instructions: r.instructions }
+}
