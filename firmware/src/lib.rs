@@ -20,7 +20,8 @@ use core::fmt::{self, Write};
 use core::hint::black_box;
 use fixed::types::{I16F16, I32F32, I8F24};
 use footprint_core::math::Block;
-use footprint_core::{Aperture, Effects, Footprint, Fragment, Scalar, Table, With};
+use footprint_core::eigen::Eigenvectors;
+use footprint_core::{Aperture, Effects, Exact, Footprint, Fragment, Scalar, Table, With};
 
 /// Fragments per batch.
 pub const N: usize = 64;
@@ -328,10 +329,10 @@ fn emit(out: &mut dyn FnMut(&str), args: fmt::Arguments<'_>) {
 /// through `black_box`, so the work stays inside the window; not inlined, so that nothing
 /// of the caller (the next fragment, the digest) is scheduled into it.
 #[inline(never)]
-fn measured<S: Scalar, E: Effects, C: Counter>(c: &mut C, f: &Fragment<S>) -> (Footprint<S>, Option<u32>) {
+fn measured<S: Scalar, E: Effects, V: Eigenvectors, C: Counter>(c: &mut C, f: &Fragment<S>) -> (Footprint<S>, Option<u32>) {
     c.arm();
     let t0 = c.read();
-    let fp = black_box(footprint_core::footprint::<S, E, Eig>(black_box(f)));
+    let fp = black_box(footprint_core::footprint::<S, E, V>(black_box(f)));
     let t1 = c.read();
     (fp, c.instructions(t0, t1))
 }
@@ -380,7 +381,7 @@ fn sort(a: &mut [u32; N]) {
 
 /// Runs the batch in format `S` with effect set `E`: one `result` line per fragment, then
 /// (when the counter counts) one `cost` line. Returns whether every count was valid.
-pub fn batch<S: Format, E: Effects, C: Counter>(
+pub fn batch<S: Format, E: Effects, V: Eigenvectors, C: Counter>(
     c: &mut C,
     effects: &str,
     target: &str,
@@ -391,7 +392,7 @@ pub fn batch<S: Format, E: Effects, C: Counter>(
     let mut valid = true;
     for (i, cost) in costs.iter_mut().enumerate() {
         let f = raw_fragment(i).to::<S>();
-        let (fp, insns) = measured::<S, E, C>(c, &f);
+        let (fp, insns) = measured::<S, E, V, C>(c, &f);
         match insns {
             Some(n) => *cost = n.saturating_sub(empty),
             None => valid = false,
@@ -414,6 +415,8 @@ pub fn batch<S: Format, E: Effects, C: Counter>(
 pub const APERTURE: &str = "aperture";
 /// Label of the curvature + bump effect set.
 pub const CURVED_BUMP: &str = "curvature+bump";
+/// Label of the curvature + bump effect set with exact eigenvectors.
+pub const CURVED_BUMP_EXACT: &str = "curvature+bump+exact";
 
 /// Which formats an image runs (all, unless a build limits them).
 #[derive(Clone, Copy, Debug)]
@@ -432,23 +435,33 @@ pub fn run<C: Counter>(c: &mut C, target: &str, formats: Formats, out: &mut dyn 
         emit(out, format_args!("overhead {} {}", target, empty));
     }
     let mut ok = true;
-    ok &= batch::<I16F16, Aperture, C>(c, APERTURE, target, empty, out);
-    ok &= batch::<I8F24, Aperture, C>(c, APERTURE, target, empty, out);
-    ok &= batch::<I32F32, Aperture, C>(c, APERTURE, target, empty, out);
+    ok &= batch::<I16F16, Aperture, Eig, C>(c, APERTURE, target, empty, out);
+    ok &= batch::<I8F24, Aperture, Eig, C>(c, APERTURE, target, empty, out);
+    ok &= batch::<I32F32, Aperture, Eig, C>(c, APERTURE, target, empty, out);
     if formats.f32 {
-        ok &= batch::<f32, Aperture, C>(c, APERTURE, target, empty, out);
+        ok &= batch::<f32, Aperture, Eig, C>(c, APERTURE, target, empty, out);
     }
     if formats.f64 {
-        ok &= batch::<f64, Aperture, C>(c, APERTURE, target, empty, out);
+        ok &= batch::<f64, Aperture, Eig, C>(c, APERTURE, target, empty, out);
     }
-    ok &= batch::<I16F16, CurvedBump, C>(c, CURVED_BUMP, target, empty, out);
-    ok &= batch::<I8F24, CurvedBump, C>(c, CURVED_BUMP, target, empty, out);
-    ok &= batch::<I32F32, CurvedBump, C>(c, CURVED_BUMP, target, empty, out);
+    ok &= batch::<I16F16, CurvedBump, Eig, C>(c, CURVED_BUMP, target, empty, out);
+    ok &= batch::<I8F24, CurvedBump, Eig, C>(c, CURVED_BUMP, target, empty, out);
+    ok &= batch::<I32F32, CurvedBump, Eig, C>(c, CURVED_BUMP, target, empty, out);
     if formats.f32 {
-        ok &= batch::<f32, CurvedBump, C>(c, CURVED_BUMP, target, empty, out);
+        ok &= batch::<f32, CurvedBump, Eig, C>(c, CURVED_BUMP, target, empty, out);
     }
     if formats.f64 {
-        ok &= batch::<f64, CurvedBump, C>(c, CURVED_BUMP, target, empty, out);
+        ok &= batch::<f64, CurvedBump, Eig, C>(c, CURVED_BUMP, target, empty, out);
+    }
+    // The exact eigenvectors: the mode that meets 1 degree on the scene corpus.
+    ok &= batch::<I16F16, CurvedBump, Exact, C>(c, CURVED_BUMP_EXACT, target, empty, out);
+    ok &= batch::<I8F24, CurvedBump, Exact, C>(c, CURVED_BUMP_EXACT, target, empty, out);
+    ok &= batch::<I32F32, CurvedBump, Exact, C>(c, CURVED_BUMP_EXACT, target, empty, out);
+    if formats.f32 {
+        ok &= batch::<f32, CurvedBump, Exact, C>(c, CURVED_BUMP_EXACT, target, empty, out);
+    }
+    if formats.f64 {
+        ok &= batch::<f64, CurvedBump, Exact, C>(c, CURVED_BUMP_EXACT, target, empty, out);
     }
     out("done\n");
     ok
