@@ -1,9 +1,10 @@
 //! Runs every stage of footprint-core on inputs the compiler cannot see (`black_box`), in
 //! every effect set and eigenvector mode, for one format at a time.
 #![no_std]
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 
 use core::hint::black_box;
+use fixed::types::{I16F16, I1F15, I32F32, I4F12, I8F24};
 use footprint_core::math::Block;
 use footprint_core::{Aperture, Curved, Exact, Footprint, Fragment, Full, Scalar, Table, With};
 
@@ -58,4 +59,32 @@ pub fn planted() {
     {
         black_box(black_box(1.5f32) * black_box(2.5f32) + black_box(0.5f32));
     }
+}
+
+/// The core in every fixed format.
+pub fn exercise_fixed() {
+    exercise(I32F32::from_bits(1 << 30));
+    exercise(I16F16::from_bits(1 << 14));
+    exercise(I8F24::from_bits(1 << 22));
+    exercise(I4F12::from_bits(1 << 10));
+    exercise(I1F15::from_bits(1 << 13));
+}
+
+/// The core in every float format.
+pub fn exercise_floats() {
+    exercise(0.25f64);
+    exercise(0.25f32);
+    exercise(footprint_core::F32Fast(0.25));
+}
+
+/// Calls a function that is never defined: any panic path left after optimisation fails
+/// the release link (the bins' panic handler).
+#[allow(unsafe_code)]
+pub fn unreachable_panic() -> ! {
+    extern "C" {
+        /// Never defined.
+        fn footprint_core_has_a_reachable_panic() -> !;
+    }
+    // SAFETY: never linked; a binary that reaches this does not link at all.
+    unsafe { footprint_core_has_a_reachable_panic() }
 }
