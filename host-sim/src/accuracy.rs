@@ -207,55 +207,75 @@ pub fn cheapest(rows: &[Row]) -> Option<&Row> {
         .min_by(|a, b| a.instructions.partial_cmp(&b.instructions).unwrap_or(std::cmp::Ordering::Equal))
 }
 
+/// DejaVu Sans, where Debian's fonts-dejavu-core puts it: the PNG plot's text.
+const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
 /// The Pareto plot: angle error p99 against instructions per fragment on the scene corpus,
-/// one series per table size (SVG: plotters renders its text without a font file).
-pub fn plot(rows: &[Row], path: &Path) -> Result<(), String> {
+/// one series per table size, as `pareto.png` and `pareto.svg` (plotters, text in DejaVu
+/// Sans). Without the font no plot is written (and the study says so).
+pub fn plot(rows: &[Row], dir: &Path) -> Result<(), String> {
     use plotters::prelude::*;
     let pts: Vec<&Row> = rows.iter().filter(|r| r.effects == "scenes" && r.instructions.is_some()).collect();
     if pts.is_empty() {
         return Ok(());
     }
-    let xs: Vec<f64> = pts.iter().filter_map(|r| r.instructions).collect();
-    let ys: Vec<f64> = pts.iter().map(|r| r.accuracy.angle[0].max(1e-7)).collect();
-    let (x0, x1) = (xs.iter().cloned().fold(f64::INFINITY, f64::min) * 0.8, xs.iter().cloned().fold(0.0, f64::max) * 1.25);
-    let (y0, y1) = (ys.iter().cloned().fold(f64::INFINITY, f64::min) * 0.5, ys.iter().cloned().fold(0.0, f64::max) * 2.0);
+    // Text is laid out with the font in both backends.
+    let Ok(font) = std::fs::read(FONT) else {
+        eprintln!("footprint accuracy: {FONT} missing (Debian fonts-dejavu-core): no plot");
+        return Ok(());
+    };
+    plotters::style::register_font("sans-serif", FontStyle::Normal, Box::leak(font.into_boxed_slice()))
+        .map_err(|_| format!("{FONT}: not a usable font"))?;
     let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption("Major-axis angle error p99 (scene corpus) against cost", ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(44)
-            .y_label_area_size(64)
-            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
-            .map_err(|e| e.to_string())?;
+    draw(SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area(), &pts)?;
+    crate::imaging::write_atomic(&dir.join("pareto.svg"), svg.as_bytes())?;
+    let (w, h) = (900u32, 560u32);
+    let mut rgb = vec![0u8; (w * h * 3) as usize];
+    draw(BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(), &pts)?;
+    crate::imaging::write_png_rgb8(&dir.join("pareto.png"), w, h, &rgb)
+}
+
+fn draw<DB: plotters::prelude::DrawingBackend>(
+    root: plotters::drawing::DrawingArea<DB, plotters::coord::Shift>,
+    pts: &[&Row],
+) -> Result<(), String> {
+    use plotters::prelude::*;
+    let xs: Vec<f64> = pts.iter().filter_map(|r| r.instructions).collect();
+    let ys: Vec<f64> = pts.iter().map(|r| r.accuracy.angle[0].max(1e-3)).collect();
+    let (x0, x1) = (xs.iter().cloned().fold(f64::INFINITY, f64::min) * 0.95, xs.iter().cloned().fold(0.0, f64::max) * 1.05);
+    let (y0, y1) = (ys.iter().cloned().fold(f64::INFINITY, f64::min) * 0.5, ys.iter().cloned().fold(0.0, f64::max) * 2.0);
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(err)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption("Angle error p99 on the scene corpus (lod p99 < 0.01 except i1f15, f32fast) against cost", ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("instructions per fragment (callgrind, x86_64, all effects)")
+        .y_desc("angle error p99 (degrees; 0 shown at 0.001)")
+        .draw()
+        .map_err(err)?;
+    for (i, mode) in TableMode::ALL.iter().enumerate() {
+        let colour = Palette99::pick(i).to_rgba();
+        let series: Vec<(f64, f64, &str)> = pts
+            .iter()
+            .filter(|r| r.mode == *mode)
+            .map(|r| (r.instructions.unwrap_or(1.0), r.accuracy.angle[0].max(1e-3), r.format.name()))
+            .collect();
         chart
-            .configure_mesh()
-            .x_desc("instructions per fragment (callgrind, x86_64)")
-            .y_desc("angle error p99 (degrees)")
-            .draw()
-            .map_err(|e| e.to_string())?;
-        for (i, mode) in TableMode::ALL.iter().enumerate() {
-            let colour = Palette99::pick(i).to_rgba();
-            let series: Vec<(f64, f64, &str)> = pts
-                .iter()
-                .filter(|r| r.mode == *mode)
-                .map(|r| (r.instructions.unwrap_or(1.0), r.accuracy.angle[0].max(1e-7), r.format.name()))
-                .collect();
-            chart
-                .draw_series(series.iter().map(|(x, y, _)| Circle::new((*x, *y), 5, colour.filled())))
-                .map_err(|e| e.to_string())?
-                .label(format!("table {}", mode.name()))
-                .legend(move |(x, y)| Circle::new((x, y), 5, colour.filled()));
-            chart
-                .draw_series(series.iter().map(|(x, y, n)| Text::new(n.to_string(), (*x, *y), ("sans-serif", 11))))
-                .map_err(|e| e.to_string())?;
-        }
-        chart.configure_series_labels().border_style(BLACK).background_style(WHITE).draw().map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())?;
+            .draw_series(series.iter().map(|(x, y, _)| Circle::new((*x, *y), 5, colour.filled())))
+            .map_err(err)?
+            .label(format!("table {}", mode.name()))
+            .legend(move |(x, y)| Circle::new((x, y), 5, colour.filled()));
+        chart.draw_series(series.iter().map(|(x, y, n)| Text::new(n.to_string(), (*x, *y), ("sans-serif", 11)))).map_err(err)?;
     }
-    crate::imaging::write_atomic(path, svg.as_bytes())
+    chart.configure_series_labels().border_style(BLACK).background_style(WHITE).draw().map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
 }
 
 /// The loop `footprint cost` runs under callgrind: `count` evaluations of a fixed batch of
@@ -291,12 +311,35 @@ pub fn instructions(format: Format, mode: TableMode, effects: &str) -> Option<f6
     Some((b - a) / 256.0)
 }
 
+/// Callgrind's per-function instruction counts (self cost, top 15) of one configuration's
+/// loop, as callgrind_annotate prints them; `None` without valgrind.
+pub fn per_function(format: Format, mode: TableMode, effects: &str) -> Option<String> {
+    let exe = std::env::current_exe().ok()?;
+    let file = std::env::temp_dir().join(format!("footprint-callgrind-{}.out", std::process::id()));
+    let status = std::process::Command::new("valgrind")
+        .args(["--tool=callgrind", "--quiet"])
+        .arg(format!("--callgrind-out-file={}", file.display()))
+        .arg(&exe)
+        .args(["cost", format.name(), &mode.name(), effects, "2000"])
+        .status()
+        .ok()?;
+    let out = std::process::Command::new("callgrind_annotate").arg(&file).output().ok();
+    let _ = std::fs::remove_file(&file);
+    if !status.success() {
+        return None;
+    }
+    let text = String::from_utf8_lossy(&out?.stdout).into_owned();
+    let lines: Vec<&str> = text.lines().skip_while(|l| !l.contains("file:function")).skip(1).filter(|l| !l.trim().is_empty()).take(15).collect();
+    Some(lines.join("\n"))
+}
+
 /// The effect set called `name` in [`EFFECT_SETS`].
 pub fn effect_set(name: &str) -> Option<EffectSet> {
     EFFECT_SETS.iter().find(|(n, _)| *n == name).map(|(_, e)| *e)
 }
 
-/// Runs the study and writes `accuracy.csv`, `accuracy.md` and `pareto.svg` into `out`.
+/// Runs the study and writes `accuracy.csv`, `accuracy.md`, `pareto.png` and `pareto.svg`
+/// into `out`.
 /// Returns the Markdown text.
 pub fn run(quick: bool, out: &Path) -> Result<String, String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
@@ -339,10 +382,13 @@ pub fn run(quick: bool, out: &Path) -> Result<String, String> {
         }
     }
     let _ = writeln!(md, "### Random and hard fragments, per effect set\n\n{}", markdown(&synthetic));
+    if let Some(f) = per_function(Format::I16f16, TableMode::Table(10), "+rotation") {
+        let _ = writeln!(md, "### Per-function instructions (callgrind, i16f16, table 10, all effects, 2000 fragments)\n\n```\n{f}\n```\n");
+    }
     let _ = writeln!(md, "### Operations per stage (one fragment, table 10)\n\nCounted by an instrumented format; what any implementation of this representation pays (each rounding is a normalise-and-round of one value).\n\n{}", crate::ops::table());
     crate::imaging::write_atomic(&out.join("accuracy.csv"), csv(&rows).as_bytes())?;
     crate::imaging::write_atomic(&out.join("accuracy.md"), md.as_bytes())?;
-    plot(&rows, &out.join("pareto.svg"))?;
+    plot(&rows, out)?;
     Ok(md)
 }
 
