@@ -50,20 +50,17 @@ pub struct Exact;
 /// products exact, a tie going to the lower entry.
 pub fn table_index<S: Scalar, const T: usize>(shape: &Shape<S>) -> usize {
     let consts = TableConstants::<T>::VALUES;
-    let abs = |r: &Real<S>| if r.m() < S::ZERO { r.term(0).neg() } else { r.term(0) };
-    // |2b| and |c - a| as exact terms; products with a plain constant stay exact.
-    let (two_b, d) = (abs(&shape.b).scaled(1), abs(&shape.c_minus_a));
-    let times = |t: math::Term<S>, m: S, c: S| math::Term::<S> { wide: S::mul_wide(m, c), exp: t.exp };
-    let (b_m, d_m) = (shape.b.m(), shape.c_minus_a.m());
+    // |x| c for a mantissa x with its exponent and a positive constant c: exact.
+    let magnitude_times = |r: &Real<S>, extra_exp: i32, c: S| {
+        let t = math::product(r.m(), r.exp.saturating_add(extra_exp), c, 0);
+        if r.m() < S::ZERO { t.neg() } else { t }
+    };
     let mut j = 0;
     for k in 0..T - 1 {
         let cos = S::from_q62(consts.split_cos[k]);
         let sin = S::from_q62(consts.split_sin[k]);
-        let left = times(two_b, b_m, cos);
-        let right = times(d, d_m, sin);
-        // Signs: compare magnitudes (both constants are positive).
-        let left = if b_m < S::ZERO { left.neg() } else { left };
-        let right = if d_m < S::ZERO { right.neg() } else { right };
+        let left = magnitude_times(&shape.b, 1, cos);
+        let right = magnitude_times(&shape.c_minus_a, 0, sin);
         if math::cmp_terms(left, right).is_gt() {
             j += 1;
         }
