@@ -92,7 +92,11 @@ fn isotropic(format: Format) {
     assert!(fp.major[1] > 0.999);
     // Hand computation: v_r = (0,0,64), dv_r/dx = (1,0,0): D = I/64, K = I/4096.
     if let Some(b) = bounds(format) {
-        assert!((fp.k[0] - 1.0 / 4096.0).abs() <= b.k_rel / 4096.0 && fp.k[1] == 0.0 && fp.k[0] == fp.k[2], "{:?}", fp.k);
+        assert!(
+            (fp.k[0] - 1.0 / 4096.0).abs() <= b.k_rel / 4096.0 && fp.k[1] == 0.0 && fp.k[0] == fp.k[2],
+            "{:?}",
+            fp.k
+        );
         assert_eq!(fp.probes, 1);
     }
 }
@@ -154,4 +158,14 @@ fn div_guard(format: Format) {
     footprint_sim::with_format!(format, S => check::<S>());
 }
 
-crate::format_tests!(degenerate, backfacing, frame_fallback, face_tie, isotropic, aniso_clamped, lod_clamped, saturated, div_guard);
+crate::format_tests!(
+    degenerate,
+    backfacing,
+    frame_fallback,
+    face_tie,
+    isotropic,
+    aniso_clamped,
+    lod_clamped,
+    saturated,
+    div_guard
+);

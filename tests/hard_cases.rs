@@ -42,7 +42,9 @@ fn grazing_reflection(format: Format) {
 /// the tie the faces split as the reference's.
 fn face_edges_and_corners(format: Format) {
     let n = [0.0, 0.0, 1.0];
-    for (v, face) in [([1.0, 0.0, -1.0], 4), ([1.0, 1.0, -1.0], 4), ([1.0 + 1e-3, 0.0, -1.0], 0), ([1.0 - 1e-3, 0.0, -1.0], 4)] {
+    for (v, face) in
+        [([1.0, 0.0, -1.0], 4), ([1.0, 1.0, -1.0], 4), ([1.0 + 1e-3, 0.0, -1.0], 0), ([1.0 - 1e-3, 0.0, -1.0], 4)]
+    {
         let f = fragment(v, n);
         let fp = support::core(&f, format);
         assert_eq!(fp.face, face, "{v:?}");
@@ -97,7 +99,11 @@ fn isotropic_and_diagonal_k(format: Format) {
         if bounds(format).is_some() {
             assert!((fp.k[0] - fp.k[2]).abs() <= 1e-3 * fp.k[0] && fp.k[1] < 0.0, "{:?}", fp.k);
             // b < 0 and c - a = 0: alpha = -45, r1 = (sin a, cos a) = (-0.7071, 0.7071).
-            assert!((fp.major[0] + 0.70711).abs() < 2e-3 && (fp.major[1] - 0.70711).abs() < 2e-3, "{mode:?}: {:?}", fp.major);
+            assert!(
+                (fp.major[0] + 0.70711).abs() < 2e-3 && (fp.major[1] - 0.70711).abs() < 2e-3,
+                "{mode:?}: {:?}",
+                fp.major
+            );
         }
     }
 }
@@ -202,7 +208,9 @@ fn table_angle_error(format: Format) {
         f.dv_dy = DVec3::new(-t.sin(), t.cos(), 0.0);
         let table = support::core_with(&f, format, TableMode::Table(10));
         let exact = support::core_with(&f, format, TableMode::Exact);
-        let d = (table.major[1].atan2(table.major[0]) - exact.major[1].atan2(exact.major[0])).to_degrees().rem_euclid(180.0);
+        let d = (table.major[1].atan2(table.major[0]) - exact.major[1].atan2(exact.major[0]))
+            .to_degrees()
+            .rem_euclid(180.0);
         worst = worst.max(d.min(180.0 - d));
     }
     assert!(worst <= 2.5 + 0.1, "worst table error {worst} degrees");

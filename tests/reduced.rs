@@ -4,8 +4,8 @@
 //! its rotation is not neutral and is left out of its comparison.
 
 use crate::support::fragments;
-use footprint_core::{Aperture, EffectSet, Exact, Fragment, Table, With};
 use footprint_core::math::Block;
+use footprint_core::{Aperture, EffectSet, Exact, Fragment, Table, With};
 use footprint_sim::convert::{self, HostScalar};
 use footprint_sim::formats::Format;
 use footprint_sim::fragment::FragmentF64;

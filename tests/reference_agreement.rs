@@ -4,9 +4,9 @@
 use crate::support::{self, assert_well_formed, effect_sets, fragments};
 use footprint_core::Flags;
 use footprint_sim::bounds::{bounds, Bounds};
-use footprint_sim::fragment::{FootprintF64, FragmentF64};
 use footprint_sim::compare::compare;
 use footprint_sim::formats::Format;
+use footprint_sim::fragment::{FootprintF64, FragmentF64};
 use footprint_sim::reference;
 use proptest::prelude::*;
 
@@ -64,7 +64,11 @@ fn core_issue_example(format: Format) {
     let close = |x: f64, want: f64, rel: f64| (x - want).abs() <= rel.max(5e-5) * want.abs();
     assert_eq!(fp.face, 4);
     assert!(close(fp.uv[0], 0.58451, b.uv_abs) && close(fp.uv[1], -0.29225, b.uv_abs), "{:?}", fp.uv);
-    assert!(close(fp.k[0], 1.8651e-5, b.k_rel) && close(fp.k[1], -2.6207e-6, b.k_rel) && close(fp.k[2], 1.4720e-5, b.k_rel), "{:?}", fp.k);
+    assert!(
+        close(fp.k[0], 1.8651e-5, b.k_rel) && close(fp.k[1], -2.6207e-6, b.k_rel) && close(fp.k[2], 1.4720e-5, b.k_rel),
+        "{:?}",
+        fp.k
+    );
     assert!(close(fp.axes[0], 4.4679e-3, b.axes_rel) && close(fp.axes[1], 3.6620e-3, b.axes_rel), "{:?}", fp.axes);
     assert!(close(fp.major[0], 0.89443, 1e-3) && close(fp.major[1], -0.44721, 2e-3), "{:?}", fp.major);
     assert_eq!((fp.probes, fp.lod, fp.flags), (2, 0.0, 0));

@@ -112,5 +112,9 @@ pub fn fragments(effects: EffectSet) -> impl Strategy<Value = FragmentF64> {
 
 /// Every effect set.
 pub fn effect_sets() -> impl Strategy<Value = EffectSet> {
-    (any::<bool>(), any::<bool>(), any::<bool>()).prop_map(|(curvature, bump, rotation)| EffectSet { curvature, bump, rotation })
+    (any::<bool>(), any::<bool>(), any::<bool>()).prop_map(|(curvature, bump, rotation)| EffectSet {
+        curvature,
+        bump,
+        rotation,
+    })
 }

@@ -8,5 +8,5 @@ mod hard_cases;
 mod invariants;
 mod reduced;
 mod reference_agreement;
-mod stability;
 mod scenes;
+mod stability;

@@ -28,7 +28,11 @@ pub fn texels<S: Scalar>(axes: &Block<S, 2>, face_size_log2: u32) -> [Real<S>; 2
 
 /// The larger of two reals (exact comparison).
 fn max_real<S: Scalar>(a: Real<S>, b: Real<S>) -> Real<S> {
-    if math::cmp_reals(&a, &b).is_lt() { b } else { a }
+    if math::cmp_reals(&a, &b).is_lt() {
+        b
+    } else {
+        a
+    }
 }
 
 /// Step 10, N: the smallest power of two `p <= max_aniso` with `p max(L2, 1) >= max(L1, 1)`
@@ -49,12 +53,7 @@ pub fn probe_count_log2<S: Scalar>(l: &[Real<S>; 2], max_aniso_log2: u32, flags:
 /// Step 10, lod: `log2(max(L2, L1 / max_aniso))`, 0 when the argument is under one texel,
 /// clamped to log2(face_size) (`lod_clamped` above). The integer part comes from the block
 /// exponent (the leading one), the fraction from [`Scalar::log2`].
-pub fn level_of_detail<S: Scalar>(
-    l: &[Real<S>; 2],
-    max_aniso_log2: u32,
-    face_size_log2: u32,
-    flags: &mut Flags,
-) -> S {
+pub fn level_of_detail<S: Scalar>(l: &[Real<S>; 2], max_aniso_log2: u32, face_size_log2: u32, flags: &mut Flags) -> S {
     let minor = Block { mantissa: l[1].mantissa, exp: l[1].exp };
     let major = Block { mantissa: l[0].mantissa, exp: l[0].exp.saturating_sub(max_aniso_log2 as i32) };
     // The axes share one exponent: renormalise (exact) so the mantissa lies in [1/2, 1).
@@ -86,9 +85,7 @@ pub fn assemble<S: Scalar>(
     let probes_log2 = probe_count_log2(&l, max_aniso_log2, flags);
     let lod = level_of_detail(&l, max_aniso_log2, face_size_log2, flags);
     let exp = axes.exp.saturating_sub(probes_log2 as i32);
-    let step = core::array::from_fn(|i| {
-        math::term_to_plain(math::product(axes.mantissa[0], exp, major[i], 0), flags)
-    });
+    let step = core::array::from_fn(|i| math::term_to_plain(math::product(axes.mantissa[0], exp, major[i], 0), flags));
     Assembly { probes: 1 << probes_log2, probes_log2, lod, step }
 }
 
@@ -123,7 +120,10 @@ impl<S: Scalar> Iterator for Probes<S> {
         let mut flags = Flags::NONE;
         let uv: [S; 2] = core::array::from_fn(|i| {
             let shifted = math::product(offset.m(), offset.exp, self.step[i], 0);
-            math::term_to_plain(math::sum(&[Term { wide: S::widen(self.uv[i]), exp: 0 }, shifted], &mut flags), &mut flags)
+            math::term_to_plain(
+                math::sum(&[Term { wide: S::widen(self.uv[i]), exp: 0 }, shifted], &mut flags),
+                &mut flags,
+            )
         });
         let one = math::int_real::<S>(1);
         let inside = uv.iter().all(|c| {

@@ -19,13 +19,21 @@ pub struct FaceSample<S> {
 /// `|x|` of a mantissa as an exact wide value.
 fn magnitude<S: Scalar>(x: S) -> S::Wide {
     let w = S::widen(x);
-    if w < S::WIDE_ZERO { S::wide_neg(w) } else { w }
+    if w < S::WIDE_ZERO {
+        S::wide_neg(w)
+    } else {
+        w
+    }
 }
 
 /// `s * x` for a table sign s = +-1, as an exact term.
 fn signed<S: Scalar>(x: &Vec3<S>, i: usize, sign: i8) -> Term<S> {
     let t = x.term(i);
-    if sign < 0 { t.neg() } else { t }
+    if sign < 0 {
+        t.neg()
+    } else {
+        t
+    }
 }
 
 /// Step 5, face selection (method.md section 1): the major axis is the component of
@@ -51,11 +59,7 @@ pub fn select_face<S: Scalar>(r: &Vec3<S>, flags: &mut Flags) -> FaceSample<S> {
     let face = Face::from_major(major, major_value < S::ZERO);
     let FaceAxes { s_axis, s_sign, t_axis, t_sign, .. } = face.axes();
     let abs_major = Block { mantissa: [major_value], exp: r.exp };
-    let abs_major = if major_value < S::ZERO {
-        math::normalise([abs_major.term(0).neg()], flags)
-    } else {
-        abs_major
-    };
+    let abs_major = if major_value < S::ZERO { math::normalise([abs_major.term(0).neg()], flags) } else { abs_major };
     let coord = |axis: usize, sign: i8, flags: &mut Flags| {
         math::to_plain(&math::div(signed(r, axis, sign), &abs_major, flags), flags)[0]
     };
@@ -109,10 +113,7 @@ pub fn project<S: Scalar>(jac: &FaceJacobian<S>, x: &Vec3<S>, flags: &mut Flags)
         [row(s_axis, s_sign, jac.major_coeff[0], flags), row(t_axis, t_sign, jac.major_coeff[1], flags)],
         flags,
     );
-    math::normalise(
-        [math::product_of(&jac.inv_major, 0, &j0x, 0), math::product_of(&jac.inv_major, 0, &j0x, 1)],
-        flags,
-    )
+    math::normalise([math::product_of(&jac.inv_major, 0, &j0x, 0), math::product_of(&jac.inv_major, 0, &j0x, 1)], flags)
 }
 
 /// The inverse of section 1 for a probe that left its face:
@@ -122,7 +123,11 @@ pub fn direction<S: Scalar>(face: Face, uv: [S; 2], flags: &mut Flags) -> Vec3<S
     let one = math::int_real::<S>(if face.is_negative() { -1 } else { 1 });
     let coord = |x: S, sign: i8| {
         let t = Term { wide: S::widen(x), exp: 0 };
-        if sign < 0 { t.neg() } else { t }
+        if sign < 0 {
+            t.neg()
+        } else {
+            t
+        }
     };
     let terms = core::array::from_fn(|axis| {
         if axis == major {

@@ -53,4 +53,3 @@ impl EffectSet {
             .map(|(_, n)| n)
     }
 }
-

@@ -53,7 +53,11 @@ pub fn table_index<S: Scalar, const T: usize>(shape: &Shape<S>) -> usize {
     // |x| c for a mantissa x with its exponent and a positive constant c: exact.
     let magnitude_times = |r: &Real<S>, extra_exp: i32, c: S| {
         let t = math::product(r.m(), r.exp.saturating_add(extra_exp), c, 0);
-        if r.m() < S::ZERO { t.neg() } else { t }
+        if r.m() < S::ZERO {
+            t.neg()
+        } else {
+            t
+        }
     };
     let mut j = 0;
     for k in 0..T - 1 {
@@ -112,10 +116,8 @@ impl Eigenvectors for Exact {
 pub fn shape<S: Scalar>(k: &Vec3<S>, flags: &mut Flags) -> Shape<S> {
     let b = Block { mantissa: [k.mantissa[1]], exp: k.exp };
     let c_minus_a = math::real(math::sum(&[k.term(2), k.term(0).neg()], flags), flags);
-    let q_sq = math::sum(
-        &[math::product_of(&c_minus_a, 0, &c_minus_a, 0), math::product_of(&b, 0, &b, 0).scaled(2)],
-        flags,
-    );
+    let q_sq =
+        math::sum(&[math::product_of(&c_minus_a, 0, &c_minus_a, 0), math::product_of(&b, 0, &b, 0).scaled(2)], flags);
     Shape { b, c_minus_a, q: math::sqrt_term(q_sq, flags) }
 }
 
@@ -131,7 +133,11 @@ pub fn eigen<S: Scalar, V: Eigenvectors>(k: &Vec3<S>, det: &Real<S>, flags: &mut
     } else {
         let q = math::div(det.term(0), &lambda1_sq, flags);
         let q = if q.m() < S::ZERO { Real::ZERO } else { q };
-        if math::cmp_reals(&q, &lambda1_sq).is_gt() { lambda1_sq } else { q }
+        if math::cmp_reals(&q, &lambda1_sq).is_gt() {
+            lambda1_sq
+        } else {
+            q
+        }
     };
     let major = if sh.c_minus_a.is_zero() && sh.b.is_zero() {
         flags.insert(Flags::ISOTROPIC);

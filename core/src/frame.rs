@@ -39,7 +39,11 @@ pub fn is_parallel<S: Scalar>(h: &Vec3<S>, n: &Vec3<S>, flags: &mut Flags) -> bo
 pub fn fallback_direction<S: Scalar>(n: &Vec3<S>) -> Vec3<S> {
     let mag = |i: usize| {
         let w = S::widen(n.mantissa[i]);
-        if w < S::WIDE_ZERO { S::wide_neg(w) } else { w }
+        if w < S::WIDE_ZERO {
+            S::wide_neg(w)
+        } else {
+            w
+        }
     };
     let (x, y, z) = (mag(0), mag(1), mag(2));
     let axis = if x <= y && x <= z {

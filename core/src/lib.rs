@@ -27,8 +27,8 @@ pub mod reflect;
 pub mod scalar;
 pub mod table;
 
-pub use eigen::{DefaultTable, Exact, Table};
 pub use effects::{Aperture, Curved, EffectSet, Effects, Full, With};
+pub use eigen::{DefaultTable, Exact, Table};
 pub use face::Face;
 pub use flags::Flags;
 pub use pipeline::{footprint, trace, Footprint, Fragment};

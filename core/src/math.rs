@@ -261,7 +261,11 @@ pub fn cmp_terms<S: Scalar>(a: Term<S>, b: Term<S>) -> Ordering {
         let (wa, wb) = if sa < 0 { (S::wide_neg(wa), S::wide_neg(wb)) } else { (wa, wb) };
         wa.partial_cmp(&wb).unwrap_or(Ordering::Equal)
     };
-    if sa < 0 { by_magnitude.reverse() } else { by_magnitude }
+    if sa < 0 {
+        by_magnitude.reverse()
+    } else {
+        by_magnitude
+    }
 }
 
 impl<S: Scalar> Term<S> {

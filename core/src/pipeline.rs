@@ -4,6 +4,7 @@
 use crate::assembly::{self, Assembly, Probes};
 use crate::covariance::{self, BumpColumns, Factor};
 use crate::cube::{self, FaceSample};
+pub use crate::effects::{Aperture, Curved, EffectSet, Effects, Full, With};
 use crate::eigen::{self, Eigen, Eigenvectors};
 use crate::face::Face;
 use crate::flags::Flags;
@@ -12,7 +13,6 @@ use crate::math::{self, Block, Real, Vec3};
 use crate::normal;
 use crate::reflect::{self, Reflection};
 use crate::scalar::Scalar;
-pub use crate::effects::{Aperture, Curved, EffectSet, Effects, Full, With};
 
 /// One fragment's inputs, every vector a block (mantissas and one exponent each); the
 /// pipeline renormalises every block first, so any power-of-two scaling of the inputs is
@@ -274,15 +274,38 @@ macro_rules! with_effects {
     ($set:expr, $E:ident => $body:expr) => {{
         let set: $crate::effects::EffectSet = $set;
         match (set.curvature, set.bump, set.rotation) {
-            (false, false, false) => { type $E = $crate::effects::With<false, false, false>; $body }
-            (true, false, false) => { type $E = $crate::effects::With<true, false, false>; $body }
-            (false, true, false) => { type $E = $crate::effects::With<false, true, false>; $body }
-            (true, true, false) => { type $E = $crate::effects::With<true, true, false>; $body }
-            (false, false, true) => { type $E = $crate::effects::With<false, false, true>; $body }
-            (true, false, true) => { type $E = $crate::effects::With<true, false, true>; $body }
-            (false, true, true) => { type $E = $crate::effects::With<false, true, true>; $body }
-            (true, true, true) => { type $E = $crate::effects::With<true, true, true>; $body }
+            (false, false, false) => {
+                type $E = $crate::effects::With<false, false, false>;
+                $body
+            }
+            (true, false, false) => {
+                type $E = $crate::effects::With<true, false, false>;
+                $body
+            }
+            (false, true, false) => {
+                type $E = $crate::effects::With<false, true, false>;
+                $body
+            }
+            (true, true, false) => {
+                type $E = $crate::effects::With<true, true, false>;
+                $body
+            }
+            (false, false, true) => {
+                type $E = $crate::effects::With<false, false, true>;
+                $body
+            }
+            (true, false, true) => {
+                type $E = $crate::effects::With<true, false, true>;
+                $body
+            }
+            (false, true, true) => {
+                type $E = $crate::effects::With<false, true, true>;
+                $body
+            }
+            (true, true, true) => {
+                type $E = $crate::effects::With<true, true, true>;
+                $body
+            }
         }
     }};
 }
-

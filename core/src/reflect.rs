@@ -24,13 +24,7 @@ pub fn reflect<S: Scalar>(v: &Vec3<S>, n: &Vec3<S>, flags: &mut Flags) -> Reflec
     let v_dot_n = math::real(math::dot(v, n, flags), flags);
     flags.raise_if(v_dot_n.m() >= S::ZERO, Flags::BACKFACING);
     let terms = core::array::from_fn(|k| {
-        math::sum(
-            &[
-                math::product_of(v, k, &n_dot_n, 0),
-                math::product_of(n, k, &v_dot_n, 0).scaled(1).neg(),
-            ],
-            flags,
-        )
+        math::sum(&[math::product_of(v, k, &n_dot_n, 0), math::product_of(n, k, &v_dot_n, 0).scaled(1).neg()], flags)
     });
     let ray = math::normalise(terms, flags);
     flags.raise_if(ray.is_zero(), Flags::DEGENERATE);
@@ -57,10 +51,7 @@ pub fn reflected_derivative<S: Scalar, E: Effects>(
         (Real::ZERO, Real::ZERO)
     };
     let terms = core::array::from_fn(|k| {
-        let aperture = [
-            math::product_of(&refl.n_dot_n, 0, dv, k),
-            math::product_of(n, k, &n_dv, 0).scaled(1).neg(),
-        ];
+        let aperture = [math::product_of(&refl.n_dot_n, 0, dv, k), math::product_of(n, k, &n_dv, 0).scaled(1).neg()];
         if E::CURVATURE {
             let curvature = [
                 math::product_of(v, k, &n_dn, 0).scaled(1),

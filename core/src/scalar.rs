@@ -84,15 +84,15 @@ macro_rules! impl_fixed {
             fn from_q62(bits: i64) -> Self {
                 let frac = Self::FRAC_NBITS;
                 let wide = bits as i128;
-                let raw = if frac >= 62 {
-                    wide << (frac - 62)
-                } else {
-                    (wide + (1i128 << (61 - frac))) >> (62 - frac)
-                };
+                let raw = if frac >= 62 { wide << (frac - 62) } else { (wide + (1i128 << (61 - frac))) >> (62 - frac) };
                 Self::from_bits(saturate::<$int>(raw).0)
             }
             fn saturated(negative: bool) -> Self {
-                if negative { Self::MIN } else { Self::MAX }
+                if negative {
+                    Self::MIN
+                } else {
+                    Self::MAX
+                }
             }
             fn is_finite(self) -> bool {
                 true
@@ -226,7 +226,10 @@ macro_rules! impl_float {
         impl Scalar for $t {
             type Wide = $raw;
             const NAME: &'static str = $name;
-            const ZERO: Self = { let $v: $raw = 0.0; $make };
+            const ZERO: Self = {
+                let $v: $raw = 0.0;
+                $make
+            };
             const WIDE_ZERO: $raw = 0.0;
             const IS_FIXED: bool = false;
 
@@ -304,7 +307,11 @@ macro_rules! impl_float {
 
 /// A float result, or the largest finite value of its sign and `true` when it overflowed.
 fn finite_or_saturated<F: FloatBits>(x: F) -> (F, bool) {
-    if x.finite() { (x, false) } else { (x.saturate(), true) }
+    if x.finite() {
+        (x, false)
+    } else {
+        (x.saturate(), true)
+    }
 }
 
 /// What [`finite_or_saturated`] needs of a float.
@@ -317,7 +324,13 @@ impl FloatBits for f32 {
         self.is_finite()
     }
     fn saturate(self) -> f32 {
-        if self.is_nan() { 0.0 } else if self < 0.0 { f32::MIN } else { f32::MAX }
+        if self.is_nan() {
+            0.0
+        } else if self < 0.0 {
+            f32::MIN
+        } else {
+            f32::MAX
+        }
     }
 }
 impl FloatBits for f64 {
@@ -325,7 +338,13 @@ impl FloatBits for f64 {
         self.is_finite()
     }
     fn saturate(self) -> f64 {
-        if self.is_nan() { 0.0 } else if self < 0.0 { f64::MIN } else { f64::MAX }
+        if self.is_nan() {
+            0.0
+        } else if self < 0.0 {
+            f64::MIN
+        } else {
+            f64::MAX
+        }
     }
 }
 

@@ -1,7 +1,7 @@
 //! Exhaustive sweeps where a domain is small (the cordic lesson): every 16-bit mantissa
 //! through the fixed-point primitives, every table bin against atan.
 
-use fixed::types::{I1F15, I4F12, I16F16};
+use fixed::types::{I16F16, I1F15, I4F12};
 use footprint_core::eigen::{table_index, Shape};
 use footprint_core::math::{self, Block, Term};
 use footprint_core::scalar::LOD_FRAC_BITS;

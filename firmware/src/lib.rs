@@ -19,8 +19,8 @@
 use core::fmt::{self, Write};
 use core::hint::black_box;
 use fixed::types::{I16F16, I32F32, I8F24};
-use footprint_core::math::Block;
 use footprint_core::eigen::Eigenvectors;
+use footprint_core::math::Block;
 use footprint_core::{Aperture, Effects, Exact, Footprint, Fragment, Scalar, Table, With};
 
 /// Fragments per batch.
@@ -130,11 +130,14 @@ pub fn raw_fragment(index: usize) -> RawFragment {
     let v = RawBlock { q62: [r.signed(q(2, 5)), r.signed(q(2, 5)), -r.between(q(3, 5), ONE - 1)], exp: v_exp };
     let small = q(1, 16);
     let dv_dx = RawBlock { q62: [r.between(HALF, ONE - 1), r.signed(small), r.signed(small)], exp: v_exp - 9 };
-    let dv_dy = RawBlock { q62: [r.signed(small), r.between(HALF, ONE - 1), r.signed(small)], exp: v_exp - 9 - r.below(2) };
+    let dv_dy =
+        RawBlock { q62: [r.signed(small), r.between(HALF, ONE - 1), r.signed(small)], exp: v_exp - 9 - r.below(2) };
     let n_exp = r.below(5) - 2;
     let n = RawBlock { q62: [r.signed(q(3, 10)), r.signed(q(3, 10)), r.between(q(11, 20), ONE - 1)], exp: n_exp };
-    let dn_dx = RawBlock { q62: [r.signed(ONE - 1), r.signed(ONE - 1), r.signed(ONE - 1)], exp: n_exp - 8 - r.below(4) };
-    let dn_dy = RawBlock { q62: [r.signed(ONE - 1), r.signed(ONE - 1), r.signed(ONE - 1)], exp: n_exp - 8 - r.below(4) };
+    let dn_dx =
+        RawBlock { q62: [r.signed(ONE - 1), r.signed(ONE - 1), r.signed(ONE - 1)], exp: n_exp - 8 - r.below(4) };
+    let dn_dy =
+        RawBlock { q62: [r.signed(ONE - 1), r.signed(ONE - 1), r.signed(ONE - 1)], exp: n_exp - 8 - r.below(4) };
     let h = RawBlock { q62: [r.between(HALF, ONE - 1), r.signed(HALF), r.signed(q(1, 4))], exp: 0 };
     let b = RawBlock { q62: [r.signed(ONE - 1), r.signed(ONE - 1)], exp: -5 - r.below(3) };
     let rough = RawBlock {
@@ -329,7 +332,10 @@ fn emit(out: &mut dyn FnMut(&str), args: fmt::Arguments<'_>) {
 /// through `black_box`, so the work stays inside the window; not inlined, so that nothing
 /// of the caller (the next fragment, the digest) is scheduled into it.
 #[inline(never)]
-fn measured<S: Scalar, E: Effects, V: Eigenvectors, C: Counter>(c: &mut C, f: &Fragment<S>) -> (Footprint<S>, Option<u32>) {
+fn measured<S: Scalar, E: Effects, V: Eigenvectors, C: Counter>(
+    c: &mut C,
+    f: &Fragment<S>,
+) -> (Footprint<S>, Option<u32>) {
     c.arm();
     let t0 = c.read();
     let fp = black_box(footprint_core::footprint::<S, E, V>(black_box(f)));
@@ -403,7 +409,10 @@ pub fn batch<S: Format, E: Effects, V: Eigenvectors, C: Counter>(
         sort(&mut costs);
         let median = (costs[N / 2 - 1] + costs[N / 2]) / 2;
         if valid {
-            emit(out, format_args!("cost {} {} {} {} {} {}", S::LABEL, effects, target, median, costs[0], costs[N - 1]));
+            emit(
+                out,
+                format_args!("cost {} {} {} {} {} {}", S::LABEL, effects, target, median, costs[0], costs[N - 1]),
+            );
         } else {
             emit(out, format_args!("cost {} {} {} wrapped", S::LABEL, effects, target));
         }

@@ -242,12 +242,17 @@ fn draw<DB: plotters::prelude::DrawingBackend>(
     use plotters::prelude::*;
     let xs: Vec<f64> = pts.iter().filter_map(|r| r.instructions).collect();
     let ys: Vec<f64> = pts.iter().map(|r| r.accuracy.angle[0].max(1e-3)).collect();
-    let (x0, x1) = (xs.iter().cloned().fold(f64::INFINITY, f64::min) * 0.95, xs.iter().cloned().fold(0.0, f64::max) * 1.05);
-    let (y0, y1) = (ys.iter().cloned().fold(f64::INFINITY, f64::min) * 0.5, ys.iter().cloned().fold(0.0, f64::max) * 2.0);
+    let (x0, x1) =
+        (xs.iter().cloned().fold(f64::INFINITY, f64::min) * 0.95, xs.iter().cloned().fold(0.0, f64::max) * 1.05);
+    let (y0, y1) =
+        (ys.iter().cloned().fold(f64::INFINITY, f64::min) * 0.5, ys.iter().cloned().fold(0.0, f64::max) * 2.0);
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(err)?;
     let mut chart = ChartBuilder::on(&root)
-        .caption("Angle error p99 on the scene corpus (lod p99 < 0.01 except i1f15, f32fast) against cost", ("sans-serif", 18))
+        .caption(
+            "Angle error p99 on the scene corpus (lod p99 < 0.01 except i1f15, f32fast) against cost",
+            ("sans-serif", 18),
+        )
         .margin(12)
         .x_label_area_size(44)
         .y_label_area_size(64)
@@ -271,7 +276,9 @@ fn draw<DB: plotters::prelude::DrawingBackend>(
             .map_err(err)?
             .label(format!("table {}", mode.name()))
             .legend(move |(x, y)| Circle::new((x, y), 5, colour.filled()));
-        chart.draw_series(series.iter().map(|(x, y, n)| Text::new(n.to_string(), (*x, *y), ("sans-serif", 11)))).map_err(err)?;
+        chart
+            .draw_series(series.iter().map(|(x, y, n)| Text::new(n.to_string(), (*x, *y), ("sans-serif", 11))))
+            .map_err(err)?;
     }
     chart.configure_series_labels().border_style(BLACK).background_style(WHITE).draw().map_err(err)?;
     root.present().map_err(err)?;
@@ -282,7 +289,8 @@ fn draw<DB: plotters::prelude::DrawingBackend>(
 /// 64 random fragments, converted to the format before the loop.
 pub fn cost_loop(format: Format, mode: TableMode, effects: EffectSet, count: usize) {
     fn inner<S: HostScalar, V: Eigenvectors>(effects: EffectSet, count: usize) {
-        let frags: Vec<_> = corpus::random_fragments(5, 64, effects).iter().map(|f| convert::fragment::<S>(f).0).collect();
+        let frags: Vec<_> =
+            corpus::random_fragments(5, 64, effects).iter().map(|f| convert::fragment::<S>(f).0).collect();
         for i in 0..count {
             let f = &frags[i % frags.len()];
             with_effects!(effects, E => { std::hint::black_box(footprint_core::footprint::<S, E, V>(std::hint::black_box(f))); });
@@ -329,7 +337,13 @@ pub fn per_function(format: Format, mode: TableMode, effects: &str) -> Option<St
         return None;
     }
     let text = String::from_utf8_lossy(&out?.stdout).into_owned();
-    let lines: Vec<&str> = text.lines().skip_while(|l| !l.contains("file:function")).skip(1).filter(|l| !l.trim().is_empty()).take(15).collect();
+    let lines: Vec<&str> = text
+        .lines()
+        .skip_while(|l| !l.contains("file:function"))
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .take(15)
+        .collect();
     Some(lines.join("\n"))
 }
 
@@ -353,7 +367,13 @@ pub fn run(quick: bool, out: &Path) -> Result<String, String> {
         for &mode in &tables {
             let measured = !quick || mode == TableMode::Table(10) || format == Format::I16f16;
             let instructions = if measured { instructions(format, mode, "+rotation") } else { None };
-            rows.push(Row { format, mode, effects: "scenes", accuracy: accuracy(&corpus.scenes, format, mode), instructions });
+            rows.push(Row {
+                format,
+                mode,
+                effects: "scenes",
+                accuracy: accuracy(&corpus.scenes, format, mode),
+                instructions,
+            });
         }
     }
     for (i, (name, set)) in EFFECT_SETS.iter().enumerate() {
@@ -378,7 +398,8 @@ pub fn run(quick: bool, out: &Path) -> Result<String, String> {
             let _ = writeln!(md, "Cheapest configuration with lod error p99 < 0.1 level and angle error p99 < 1 degree on the scene corpus: **{} with table {}** ({:.0} instructions per fragment).\n", r.format.name(), r.mode.name(), r.instructions.unwrap_or(0.0));
         }
         None => {
-            let _ = writeln!(md, "No measured configuration meets lod error p99 < 0.1 and angle error p99 < 1 degree.\n");
+            let _ =
+                writeln!(md, "No measured configuration meets lod error p99 < 0.1 and angle error p99 < 1 degree.\n");
         }
     }
     let _ = writeln!(md, "### Random and hard fragments, per effect set\n\n{}", markdown(&synthetic));
@@ -393,5 +414,11 @@ pub fn run(quick: bool, out: &Path) -> Result<String, String> {
 }
 
 fn clone_row(r: &Row) -> Row {
-    Row { format: r.format, mode: r.mode, effects: r.effects, accuracy: r.accuracy.clone(), instructions: r.instructions }
+    Row {
+        format: r.format,
+        mode: r.mode,
+        effects: r.effects,
+        accuracy: r.accuracy.clone(),
+        instructions: r.instructions,
+    }
 }

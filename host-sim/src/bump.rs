@@ -92,10 +92,7 @@ pub struct Moments {
 
 impl Moments {
     fn of_slope(b: [f64; 2]) -> Moments {
-        Moments {
-            m1: b,
-            m2: [b[0] * b[0], b[0] * b[1], b[1] * b[1]],
-        }
+        Moments { m1: b, m2: [b[0] * b[0], b[0] * b[1], b[1] * b[1]] }
     }
 
     fn to_array(self) -> [f64; 5] {
@@ -103,10 +100,7 @@ impl Moments {
     }
 
     fn from_array(a: [f64; 5]) -> Moments {
-        Moments {
-            m1: [a[0], a[1]],
-            m2: [a[2], a[3], a[4]],
-        }
+        Moments { m1: [a[0], a[1]], m2: [a[2], a[3], a[4]] }
     }
 
     /// `self + (other - self) f` per component (exact where both are equal).
@@ -156,9 +150,7 @@ fn check_resolution(resolution: u32) -> Result<(), String> {
     if resolution.is_power_of_two() && resolution <= MAX_RESOLUTION {
         Ok(())
     } else {
-        Err(format!(
-            "bump map: resolution {resolution} is not a power of two up to {MAX_RESOLUTION}"
-        ))
+        Err(format!("bump map: resolution {resolution} is not a power of two up to {MAX_RESOLUTION}"))
     }
 }
 
@@ -196,12 +188,7 @@ fn heights(source: &BumpSource, resolution: u32, ts: f64) -> Result<(u32, Vec<f6
         }
     };
     match source {
-        BumpSource::Waves {
-            amplitude,
-            wavelength,
-            directions,
-            seed,
-        } => {
+        BumpSource::Waves { amplitude, wavelength, directions, seed } => {
             check_resolution(resolution)?;
             finite("wave amplitude", *amplitude)?;
             if !(*wavelength > 0.0 && wavelength.is_finite()) || *directions == 0 {
@@ -210,23 +197,10 @@ fn heights(source: &BumpSource, resolution: u32, ts: f64) -> Result<(u32, Vec<f6
                 ));
             }
             let waves = wave_set(*wavelength, *directions, *seed, period);
-            let height = |p: DVec2| {
-                waves
-                    .iter()
-                    .map(|(kv, ph)| (kv.dot(p) + ph).sin())
-                    .sum::<f64>()
-            };
-            Ok((
-                resolution,
-                (0..n * n).map(|k| amplitude * height(centre(k))).collect(),
-            ))
+            let height = |p: DVec2| waves.iter().map(|(kv, ph)| (kv.dot(p) + ph).sin()).sum::<f64>();
+            Ok((resolution, (0..n * n).map(|k| amplitude * height(centre(k))).collect()))
         }
-        BumpSource::Scratches {
-            count,
-            depth,
-            width,
-            seed,
-        } => {
+        BumpSource::Scratches { count, depth, width, seed } => {
             check_resolution(resolution)?;
             finite("scratch depth", *depth)?;
             if *depth < 0.0 || !(*width > 0.0 && *width <= period / 4.0) {
@@ -260,23 +234,15 @@ fn heights(source: &BumpSource, resolution: u32, ts: f64) -> Result<(u32, Vec<f6
             }
             Ok((resolution, heights))
         }
-        BumpSource::Noise {
-            amplitude,
-            feature_size,
-            seed,
-        } => {
+        BumpSource::Noise { amplitude, feature_size, seed } => {
             check_resolution(resolution)?;
             finite("noise amplitude", *amplitude)?;
             if !(*feature_size > 0.0 && feature_size.is_finite()) {
-                return Err(format!(
-                    "bump map: noise feature size {feature_size} is not positive"
-                ));
+                return Err(format!("bump map: noise feature size {feature_size} is not positive"));
             }
             let cells = ((period / feature_size).round() as usize).clamp(1, n);
             let mut rng = Pcg64::seed_from_u64(*seed);
-            let lattice: Vec<f64> = (0..cells * cells)
-                .map(|_| rng.random_range(-1.0..=1.0))
-                .collect();
+            let lattice: Vec<f64> = (0..cells * cells).map(|_| rng.random_range(-1.0..=1.0)).collect();
             let value = |i: usize, j: usize| lattice[(j % cells) * cells + i % cells];
             let fade = |t: f64| t * t * t * (t * (6.0 * t - 15.0) + 10.0);
             Ok((
@@ -314,9 +280,7 @@ fn load_heights(path: &Path, scale: f64) -> Result<(u32, Vec<f64>), String> {
         ));
     }
     let luma = image.to_luma32f();
-    let heights = (0..w * w)
-        .map(|k| f64::from(luma.get_pixel(k % w, w - 1 - k / w).0[0]) * scale)
-        .collect();
+    let heights = (0..w * w).map(|k| f64::from(luma.get_pixel(k % w, w - 1 - k / w).0[0]) * scale).collect();
     Ok((w, heights))
 }
 
@@ -324,29 +288,19 @@ impl BumpMap {
     /// A bump map from level-0 slopes (b1, b2), row-major (row j along v, column i along u),
     /// `resolution` a power of two up to [`MAX_RESOLUTION`]. Errors on a bad resolution or
     /// texel size, a wrong slope count, or non-finite slopes.
-    pub fn from_slopes(
-        resolution: u32,
-        texel_size: f64,
-        slopes: &[[f64; 2]],
-    ) -> Result<BumpMap, String> {
+    pub fn from_slopes(resolution: u32, texel_size: f64, slopes: &[[f64; 2]]) -> Result<BumpMap, String> {
         check_resolution(resolution)?;
         if !(texel_size > 0.0 && texel_size.is_finite()) {
             return Err(format!("bump map: texel size {texel_size} is not positive"));
         }
         let n = resolution as usize;
         if slopes.len() != n * n {
-            return Err(format!(
-                "bump map: {} slopes for a {n}x{n} grid",
-                slopes.len()
-            ));
+            return Err(format!("bump map: {} slopes for a {n}x{n} grid", slopes.len()));
         }
         if slopes.iter().flatten().any(|b| !b.is_finite()) {
             return Err("bump map: non-finite slope".into());
         }
-        let mut levels = vec![Level {
-            size: n,
-            texels: slopes.iter().map(|&b| Moments::of_slope(b)).collect(),
-        }];
+        let mut levels = vec![Level { size: n, texels: slopes.iter().map(|&b| Moments::of_slope(b)).collect() }];
         while let Some(fine) = levels.last().filter(|l| l.size > 1) {
             let size = fine.size / 2;
             let texels = (0..size * size)
@@ -354,9 +308,7 @@ impl BumpMap {
                     let (i, j) = (2 * (k % size), 2 * (k / size));
                     let at = |i: usize, j: usize| fine.texels[j * fine.size + i].to_array();
                     let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1));
-                    Moments::from_array(std::array::from_fn(|m| {
-                        ((a[m] + b[m]) + (c[m] + d[m])) * 0.25
-                    }))
+                    Moments::from_array(std::array::from_fn(|m| ((a[m] + b[m]) + (c[m] + d[m])) * 0.25))
                 })
                 .collect();
             levels.push(Level { size, texels });
@@ -381,10 +333,7 @@ impl BumpMap {
         let n = level.size as i64;
         let s = uv / (self.texel_size * (k as f64).exp2()) - 0.5;
         let f = s - s.floor();
-        let (i0, j0) = (
-            (s.x.floor() as i64).rem_euclid(n),
-            (s.y.floor() as i64).rem_euclid(n),
-        );
+        let (i0, j0) = ((s.x.floor() as i64).rem_euclid(n), (s.y.floor() as i64).rem_euclid(n));
         let (i1, j1) = ((i0 + 1) % n, (j0 + 1) % n);
         let at = |i: i64, j: i64| level.texels[(j * n + i) as usize];
         let row = |j| at(i0, j).lerp(at(i1, j), f.x);
@@ -397,14 +346,9 @@ impl BumpMap {
     pub fn lookup(&self, uv: DVec2, footprint: f64) -> Moments {
         let top = self.levels.len() - 1;
         let level = (footprint / self.texel_size).log2();
-        let level = if level > 0.0 {
-            level.min(top as f64)
-        } else {
-            0.0
-        };
+        let level = if level > 0.0 { level.min(top as f64) } else { 0.0 };
         let k = level.floor() as usize;
-        self.bilinear(k, uv)
-            .lerp(self.bilinear((k + 1).min(top), uv), level - level.floor())
+        self.bilinear(k, uv).lerp(self.bilinear((k + 1).min(top), uv), level - level.floor())
     }
 
     /// The bump of method.md section 2 for a hit: h = dp_du, and (b, B) from the moments at
@@ -426,11 +370,7 @@ impl BumpMap {
         let [s11, s12, s22] = covariance(&m);
         let sigma = s.a * DMat2::from_cols_array(&[s11, s12, s12, s22]) * s.a.transpose();
         let rough = factor([sigma.x_axis.x, sigma.y_axis.x, sigma.y_axis.y]);
-        BumpF64 {
-            h: hit.dp_du,
-            b: b.to_array(),
-            rough: rough.map(|d| d * k3_scale),
-        }
+        BumpF64 { h: hit.dp_du, b: b.to_array(), rough: rough.map(|d| d * k3_scale) }
     }
 
     /// The level-0 perturbed normal at exactly `hit.uv` (bilinear slopes, carried into the
@@ -513,10 +453,7 @@ mod tests {
     fn factorisation_by_hand() {
         let r2 = 2f64.sqrt();
         // Sigma = [[4, 2], [2, 2]], with a mean (1, -1) folded into E[b b^T].
-        let m = Moments {
-            m1: [1.0, -1.0],
-            m2: [5.0, 1.0, 3.0],
-        };
+        let m = Moments { m1: [1.0, -1.0], m2: [5.0, 1.0, 3.0] };
         let (b, d) = roughness(&m);
         assert_eq!(b, [1.0, -1.0]);
         for (got, want) in d.iter().zip([r2, r2, r2]) {
@@ -530,26 +467,14 @@ mod tests {
     #[test]
     fn factorisation_guards() {
         // s22 = 0 exactly (b2 constant): d2 = d3 = 0, d1 = sqrt(s11).
-        let m = Moments {
-            m1: [0.5, 0.25],
-            m2: [0.25 + 0.09, 0.125, 0.0625],
-        };
+        let m = Moments { m1: [0.5, 0.25], m2: [0.25 + 0.09, 0.125, 0.0625] };
         let (_, d) = roughness(&m);
-        assert!(
-            (d[0] - 0.3).abs() < 1e-15 && d[1] == 0.0 && d[2] == 0.0,
-            "{d:?}"
-        );
+        assert!((d[0] - 0.3).abs() < 1e-15 && d[1] == 0.0 && d[2] == 0.0, "{d:?}");
         // s22 slightly negative from rounding, and s11 too.
-        let (_, d) = roughness(&Moments {
-            m1: [0.1, 0.1],
-            m2: [0.01 - 1e-18, 0.01, 0.01 - 1e-18],
-        });
+        let (_, d) = roughness(&Moments { m1: [0.1, 0.1], m2: [0.01 - 1e-18, 0.01, 0.01 - 1e-18] });
         assert_eq!(d, [0.0; 3]);
         // Fully correlated: s11 - s12^2/s22 = 1 - (1 + 2^-52)^2 < 0 gives d1 = 0.
-        let (_, d) = roughness(&Moments {
-            m1: [0.0; 2],
-            m2: [1.0, 1.0 + f64::EPSILON, 1.0],
-        });
+        let (_, d) = roughness(&Moments { m1: [0.0; 2], m2: [1.0, 1.0 + f64::EPSILON, 1.0] });
         assert!(d[0] == 0.0 && d[1] >= 1.0 && d[2] == 1.0, "{d:?}");
         assert!(d.iter().all(|x| x.is_finite() && *x >= 0.0));
     }
@@ -562,9 +487,8 @@ mod tests {
     #[test]
     fn pyramid_levels_are_means_of_their_children() {
         let mut rng = Pcg64::seed_from_u64(3);
-        let slopes: Vec<[f64; 2]> = (0..64)
-            .map(|_| [rng.random_range(-0.3..0.3), rng.random_range(-0.3..0.3)])
-            .collect();
+        let slopes: Vec<[f64; 2]> =
+            (0..64).map(|_| [rng.random_range(-0.3..0.3), rng.random_range(-0.3..0.3)]).collect();
         let map = BumpMap::from_slopes(8, 0.1, &slopes).unwrap();
         assert_eq!(map.levels.len(), 4);
         for k in 1..4 {
@@ -592,15 +516,8 @@ mod tests {
     fn checkerboard_variance_appears_above_level_zero() {
         // Two constant slopes in a checkerboard: no variance within a texel, but the
         // children's means spread: Sigma = [[0.01, -0.01], [-0.01, 0.01]] at level 1 up.
-        let slopes: Vec<[f64; 2]> = (0..16 * 16)
-            .map(|k| {
-                if (k % 16 + k / 16) % 2 == 0 {
-                    [0.1, 0.0]
-                } else {
-                    [-0.1, 0.2]
-                }
-            })
-            .collect();
+        let slopes: Vec<[f64; 2]> =
+            (0..16 * 16).map(|k| if (k % 16 + k / 16) % 2 == 0 { [0.1, 0.0] } else { [-0.1, 0.2] }).collect();
         let map = BumpMap::from_slopes(16, 0.25, &slopes).unwrap();
         for j in 0..16 {
             for i in 0..16 {
@@ -620,10 +537,7 @@ mod tests {
         // A lookup with a two-texel footprint reads level 1 everywhere.
         let m = map.lookup(DVec2::new(1.3, -7.9), 0.5);
         assert!((covariance(&m)[0] - 0.01).abs() < 1e-15);
-        assert_eq!(
-            map.lookup(DVec2::new(0.125, 0.125), 0.1),
-            texel(&map, 0, 0, 0)
-        );
+        assert_eq!(map.lookup(DVec2::new(0.125, 0.125), 0.1), texel(&map, 0, 0, 0));
     }
 
     #[test]
@@ -632,11 +546,7 @@ mod tests {
         for k in 0..map.levels.len() {
             assert_eq!(roughness(&texel(&map, k, 0, 0)), ([0.13, -0.37], [0.0; 3]));
         }
-        for (uv, fp) in [
-            ((0.3, 0.7), 0.0),
-            ((-1.234, 5.6), 0.037),
-            ((9.0, -3.3), 1e3),
-        ] {
+        for (uv, fp) in [((0.3, 0.7), 0.0), ((-1.234, 5.6), 0.037), ((9.0, -3.3), 1e3)] {
             let m = map.lookup(DVec2::new(uv.0, uv.1), fp);
             assert_eq!(roughness(&m), ([0.13, -0.37], [0.0; 3]));
         }
@@ -645,22 +555,14 @@ mod tests {
     #[test]
     fn wave_slopes_are_the_height_derivative() {
         let (n, ts, wavelength, amplitude) = (64, 0.05, 32.0 * 0.05, 0.01);
-        let source = BumpSource::Waves {
-            amplitude,
-            wavelength,
-            directions: 3,
-            seed: 11,
-        };
+        let source = BumpSource::Waves { amplitude, wavelength, directions: 3, seed: 11 };
         let map = build(&source, n, ts).unwrap();
         let waves = wave_set(wavelength, 3, 11, f64::from(n) * ts);
         let slope_scale: f64 = waves.iter().map(|(k, _)| amplitude * k.length()).sum();
         for j in 0..n as usize {
             for i in 0..n as usize {
                 let p = DVec2::new(i as f64 + 0.5, j as f64 + 0.5) * ts;
-                let grad: DVec2 = waves
-                    .iter()
-                    .map(|(k, ph)| amplitude * *k * (k.dot(p) + ph).cos())
-                    .sum();
+                let grad: DVec2 = waves.iter().map(|(k, ph)| amplitude * *k * (k.dot(p) + ph).cos()).sum();
                 let b = texel(&map, 0, i, j).m1;
                 assert!((b[0] - grad.y).abs() < 1e-2 * slope_scale, "b1 = dH/dv");
                 assert!((b[1] + grad.x).abs() < 1e-2 * slope_scale, "b2 = -dH/du");
@@ -671,42 +573,21 @@ mod tests {
     #[test]
     fn procedural_sources_and_their_errors() {
         let sources = [
-            BumpSource::Scratches {
-                count: 20,
-                depth: 0.01,
-                width: 0.05,
-                seed: 1,
-            },
-            BumpSource::Noise {
-                amplitude: 0.02,
-                feature_size: 0.2,
-                seed: 2,
-            },
+            BumpSource::Scratches { count: 20, depth: 0.01, width: 0.05, seed: 1 },
+            BumpSource::Noise { amplitude: 0.02, feature_size: 0.2, seed: 2 },
         ];
         for s in &sources {
             let map = build(s, 64, 0.02).unwrap();
             assert_eq!((map.resolution(), map.texel_size()), (64, 0.02));
             let top = map.levels.last().unwrap().texels[0];
             let (_, d) = roughness(&top);
-            assert!(
-                d.iter().all(|x| x.is_finite()) && d[0] + d[2] > 0.0,
-                "{s:?}: {d:?}"
-            );
+            assert!(d.iter().all(|x| x.is_finite()) && d[0] + d[2] > 0.0, "{s:?}: {d:?}");
         }
         let bad = [
             build(&sources[0], 48, 0.02),
             build(&sources[0], 64, 0.0),
             build(&sources[0], 8, 0.02), // width above L/4
-            build(
-                &BumpSource::Waves {
-                    amplitude: 1.0,
-                    wavelength: 1.0,
-                    directions: 0,
-                    seed: 0,
-                },
-                8,
-                0.1,
-            ),
+            build(&BumpSource::Waves { amplitude: 1.0, wavelength: 1.0, directions: 0, seed: 0 }, 8, 0.1),
         ];
         assert!(bad.iter().all(Result::is_err));
     }
@@ -715,21 +596,10 @@ mod tests {
     fn height_maps_load_and_bad_files_name_themselves() {
         let dir = std::env::temp_dir().join(format!("footprint-bump-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let load = |path: &Path| {
-            build(
-                &BumpSource::HeightMap {
-                    path: path.to_path_buf(),
-                    height_scale: 1.0,
-                },
-                0,
-                0.5,
-            )
-        };
+        let load = |path: &Path| build(&BumpSource::HeightMap { path: path.to_path_buf(), height_scale: 1.0 }, 0, 0.5);
         // Brighter towards the top: H rises with v, so b1 = dH/dv > 0 away from the wrap.
         let good = dir.join("ramp.png");
-        image::GrayImage::from_fn(4, 4, |_, y| image::Luma([(3 - y) as u8 * 80]))
-            .save(&good)
-            .unwrap();
+        image::GrayImage::from_fn(4, 4, |_, y| image::Luma([(3 - y) as u8 * 80])).save(&good).unwrap();
         let map = load(&good).unwrap();
         assert_eq!(map.resolution(), 4);
         for j in 1..3 {
@@ -762,10 +632,7 @@ mod tests {
     fn fine_normal_is_the_displaced_surface_normal() {
         let (alpha, beta) = (1e-4, -2e-4);
         let map = BumpMap::from_slopes(4, 0.1, &[[beta, -alpha]; 16]).unwrap();
-        let sphere = Shape::Sphere {
-            centre: DVec3::ZERO,
-            radius: 2.0,
-        };
+        let sphere = Shape::Sphere { centre: DVec3::ZERO, radius: 2.0 };
         let hits = [
             // Outside at latitude ~50 degrees (u is stretched by 1/cos), and from inside.
             intersect(&sphere, DVec3::new(0.5, 1.5, 5.0), -DVec3::Z).unwrap(),
@@ -781,24 +648,15 @@ mod tests {
             }
             let got = map.fine_normal(&hit).normalize();
             let tilt = (want - n).length();
-            assert!(
-                tilt > 1e-5 && (got - want).length() <= 1e-3 * tilt,
-                "{got} vs {want}"
-            );
+            assert!(tilt > 1e-5 && (got - want).length() <= 1e-3 * tilt, "{got} vs {want}");
         }
     }
 
     #[test]
     fn fragment_bump_reads_the_footprint_level() {
-        let slopes: Vec<[f64; 2]> = (0..64)
-            .map(|k| [0.01 * (k % 7) as f64, -0.02 * (k % 3) as f64])
-            .collect();
+        let slopes: Vec<[f64; 2]> = (0..64).map(|k| [0.01 * (k % 7) as f64, -0.02 * (k % 3) as f64]).collect();
         let map = BumpMap::from_slopes(8, 0.1, &slopes).unwrap();
-        let plane = Shape::Plane {
-            point: DVec3::ZERO,
-            normal: DVec3::Z,
-            extent: 10.0,
-        };
+        let plane = Shape::Plane { point: DVec3::ZERO, normal: DVec3::Z, extent: 10.0 };
         let hit = intersect(&plane, DVec3::new(0.33, -0.21, 3.0), -DVec3::Z).unwrap();
         // A unit right-handed parameterisation: A = I, footprint = world length.
         let (dx, dy) = (hit.dp_du * 0.2, hit.dp_dv * 0.05);
@@ -809,11 +667,7 @@ mod tests {
             assert!((got - want).abs() < 1e-15);
         }
         for (got, want) in bump.rough.iter().zip(d) {
-            assert!(
-                (got - 1.5 * want).abs() < 1e-12,
-                "{:?} vs {d:?}",
-                bump.rough
-            );
+            assert!((got - 1.5 * want).abs() < 1e-12, "{:?} vs {d:?}", bump.rough);
         }
         assert!(d[0] > 0.0 && d[2] > 0.0);
     }

@@ -57,7 +57,8 @@ pub fn random_fragment(rng: &mut Pcg64, effects: EffectSet) -> FragmentF64 {
         });
     }
     if effects.rotation {
-        f.rotation = Some(DMat3::from_quat(DQuat::from_axis_angle(unit(rng), rng.random_range(0.0..std::f64::consts::TAU))));
+        f.rotation =
+            Some(DMat3::from_quat(DQuat::from_axis_angle(unit(rng), rng.random_range(0.0..std::f64::consts::TAU))));
     }
     f.face_size = 1 << rng.random_range(6..=11);
     f

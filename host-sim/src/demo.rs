@@ -39,7 +39,10 @@ pub fn run(worlds: &[World], opts: &Options, out: &Path, dump: bool, command: &s
     let mut rows = Vec::new();
     for w in worlds {
         let bar = ProgressBar::new_spinner().with_prefix(w.scene.name.clone());
-        bar.set_style(ProgressStyle::with_template("{prefix:>12} {spinner} {elapsed:>4} {msg}").unwrap_or_else(|_| ProgressStyle::default_spinner()));
+        bar.set_style(
+            ProgressStyle::with_template("{prefix:>12} {spinner} {elapsed:>4} {msg}")
+                .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+        );
         let run = study::run(w, opts, &|step| bar.set_message(step.to_string()));
         bar.finish_with_message("done");
         sections.push_str(&report::write_scene(w, &run, out, dump)?);
@@ -50,7 +53,13 @@ pub fn run(worlds: &[World], opts: &Options, out: &Path, dump: bool, command: &s
 }
 
 /// Options for `render` from its flags.
-pub fn render_options(quick: bool, methods: Vec<String>, formats: Vec<Format>, tables: Vec<TableMode>, spp: Option<u32>) -> Result<Options, String> {
+pub fn render_options(
+    quick: bool,
+    methods: Vec<String>,
+    formats: Vec<Format>,
+    tables: Vec<TableMode>,
+    spp: Option<u32>,
+) -> Result<Options, String> {
     let mut o = if quick { Options::quick() } else { Options::full() };
     if !methods.is_empty() {
         o.methods = methods;

@@ -52,7 +52,11 @@ pub struct ParsedLine {
 }
 
 fn finite<const N: usize>(name: &str, x: [f64; N]) -> Result<[f64; N], String> {
-    if x.iter().all(|v| v.is_finite()) { Ok(x) } else { Err(format!("{name} holds a non-finite number")) }
+    if x.iter().all(|v| v.is_finite()) {
+        Ok(x)
+    } else {
+        Err(format!("{name} holds a non-finite number"))
+    }
 }
 
 fn dvec(name: &str, x: [f64; 3]) -> Result<DVec3, String> {
@@ -79,7 +83,8 @@ pub fn parse_line(text: &str) -> Result<ParsedLine, String> {
         effects.curvature = true;
     }
     if let Some(b) = line.bump {
-        f.bump = Some(BumpF64 { h: dvec("bump.h", b.h)?, b: finite("bump.b", b.b)?, rough: finite("bump.rough", b.rough)? });
+        f.bump =
+            Some(BumpF64 { h: dvec("bump.h", b.h)?, b: finite("bump.b", b.b)?, rough: finite("bump.rough", b.rough)? });
         effects.bump = true;
     }
     if let Some(rows) = line.rotation {
@@ -89,7 +94,10 @@ pub fn parse_line(text: &str) -> Result<ParsedLine, String> {
         let a = DMat3::from_cols_array_2d(&rows).transpose();
         let off = (a * a.transpose() - DMat3::IDENTITY).to_cols_array().iter().fold(0.0f64, |m, x| m.max(x.abs()));
         if off > 1e-6 || a.determinant() <= 0.0 {
-            return Err(format!("rotation is not a rotation (|A A^T - I| = {off:.3e}, det A = {:.6})", a.determinant()));
+            return Err(format!(
+                "rotation is not a rotation (|A A^T - I| = {off:.3e}, det A = {:.6})",
+                a.determinant()
+            ));
         }
         f.rotation = Some(a);
         effects.rotation = true;

@@ -29,8 +29,16 @@ pub enum Format {
 
 impl Format {
     /// Every format, in the order of reports.
-    pub const ALL: [Format; 8] =
-        [Format::F64, Format::F32, Format::F32fast, Format::I32f32, Format::I16f16, Format::I8f24, Format::I4f12, Format::I1f15];
+    pub const ALL: [Format; 8] = [
+        Format::F64,
+        Format::F32,
+        Format::F32fast,
+        Format::I32f32,
+        Format::I16f16,
+        Format::I8f24,
+        Format::I4f12,
+        Format::I1f15,
+    ];
 
     /// Fraction bits of a block mantissa (floats: of the significand).
     pub fn mantissa_bits(self) -> u32 {
@@ -125,14 +133,38 @@ macro_rules! with_format {
     ($format:expr, $S:ident => $body:expr) => {{
         use $crate::formats::Format;
         match $format {
-            Format::F64 => { type $S = f64; $body }
-            Format::F32 => { type $S = f32; $body }
-            Format::F32fast => { type $S = $crate::footprint_core::F32Fast; $body }
-            Format::I32f32 => { type $S = $crate::fixed::types::I32F32; $body }
-            Format::I16f16 => { type $S = $crate::fixed::types::I16F16; $body }
-            Format::I8f24 => { type $S = $crate::fixed::types::I8F24; $body }
-            Format::I4f12 => { type $S = $crate::fixed::types::I4F12; $body }
-            Format::I1f15 => { type $S = $crate::fixed::types::I1F15; $body }
+            Format::F64 => {
+                type $S = f64;
+                $body
+            }
+            Format::F32 => {
+                type $S = f32;
+                $body
+            }
+            Format::F32fast => {
+                type $S = $crate::footprint_core::F32Fast;
+                $body
+            }
+            Format::I32f32 => {
+                type $S = $crate::fixed::types::I32F32;
+                $body
+            }
+            Format::I16f16 => {
+                type $S = $crate::fixed::types::I16F16;
+                $body
+            }
+            Format::I8f24 => {
+                type $S = $crate::fixed::types::I8F24;
+                $body
+            }
+            Format::I4f12 => {
+                type $S = $crate::fixed::types::I4F12;
+                $body
+            }
+            Format::I1f15 => {
+                type $S = $crate::fixed::types::I1F15;
+                $body
+            }
         }
     }};
 }
@@ -144,11 +176,26 @@ macro_rules! with_table {
     ($mode:expr, $V:ident => $body:expr) => {{
         use $crate::formats::TableMode;
         match $mode {
-            TableMode::Table(16) => { type $V = $crate::footprint_core::Table<16>; $body }
-            TableMode::Table(32) => { type $V = $crate::footprint_core::Table<32>; $body }
-            TableMode::Table(64) => { type $V = $crate::footprint_core::Table<64>; $body }
-            TableMode::Exact => { type $V = $crate::footprint_core::Exact; $body }
-            TableMode::Table(_) => { type $V = $crate::footprint_core::Table<10>; $body }
+            TableMode::Table(16) => {
+                type $V = $crate::footprint_core::Table<16>;
+                $body
+            }
+            TableMode::Table(32) => {
+                type $V = $crate::footprint_core::Table<32>;
+                $body
+            }
+            TableMode::Table(64) => {
+                type $V = $crate::footprint_core::Table<64>;
+                $body
+            }
+            TableMode::Exact => {
+                type $V = $crate::footprint_core::Exact;
+                $body
+            }
+            TableMode::Table(_) => {
+                type $V = $crate::footprint_core::Table<10>;
+                $body
+            }
         }
     }};
 }

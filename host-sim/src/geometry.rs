@@ -51,9 +51,7 @@ impl Camera {
             return Err(format!("camera: raster {width}x{height} is empty"));
         }
         if !(fov_y_deg > 0.0 && fov_y_deg < 180.0) {
-            return Err(format!(
-                "camera: fov_y {fov_y_deg} degrees is not in (0, 180)"
-            ));
+            return Err(format!("camera: fov_y {fov_y_deg} degrees is not in (0, 180)"));
         }
         if !(eye.is_finite() && target.is_finite() && up.is_finite()) {
             return Err("camera: eye, target and up must be finite".into());
@@ -196,23 +194,13 @@ impl Shape {
                 finite("sphere centre", *centre)?;
                 positive("sphere radius", *radius)
             }
-            Shape::Cylinder {
-                base,
-                axis,
-                radius,
-                height,
-            } => {
+            Shape::Cylinder { base, axis, radius, height } => {
                 finite("cylinder base", *base)?;
                 unit("cylinder axis", *axis)?;
                 positive("cylinder radius", *radius)?;
                 positive("cylinder height", *height)
             }
-            Shape::Torus {
-                centre,
-                axis,
-                major,
-                minor,
-            } => {
+            Shape::Torus { centre, axis, major, minor } => {
                 finite("torus centre", *centre)?;
                 unit("torus axis", *axis)?;
                 positive("torus minor radius", *minor)?;
@@ -220,26 +208,15 @@ impl Shape {
                 if major > minor {
                     Ok(())
                 } else {
-                    Err(format!(
-                        "torus major radius {major} is not above minor {minor}"
-                    ))
+                    Err(format!("torus major radius {major} is not above minor {minor}"))
                 }
             }
-            Shape::Plane {
-                point,
-                normal,
-                extent,
-            } => {
+            Shape::Plane { point, normal, extent } => {
                 finite("plane point", *point)?;
                 unit("plane normal", *normal)?;
                 positive("plane extent", *extent)
             }
-            Shape::Paraboloid {
-                focus,
-                axis,
-                focal_length,
-                radius,
-            } => {
+            Shape::Paraboloid { focus, axis, focal_length, radius } => {
                 finite("paraboloid focus", *focus)?;
                 unit("paraboloid axis", *axis)?;
                 positive("paraboloid focal length", *focal_length)?;
@@ -288,19 +265,12 @@ impl Mesh {
     ) -> Result<Mesh, String> {
         let n = positions.len();
         if normals.len() != n || uvs.len() != n {
-            return Err(format!(
-                "mesh: {n} positions but {} normals and {} uvs",
-                normals.len(),
-                uvs.len()
-            ));
+            return Err(format!("mesh: {n} positions but {} normals and {} uvs", normals.len(), uvs.len()));
         }
         if triangles.is_empty() {
             return Err("mesh: no triangles".into());
         }
-        if let Some(t) = triangles
-            .iter()
-            .find(|t| t.iter().any(|&i| i as usize >= n))
-        {
+        if let Some(t) = triangles.iter().find(|t| t.iter().any(|&i| i as usize >= n)) {
             return Err(format!("mesh: triangle {t:?} indexes past {n} vertices"));
         }
         if positions.iter().any(|p| !p.is_finite()) {
@@ -310,12 +280,7 @@ impl Mesh {
     }
 
     /// Builds the hierarchy (median split on the longest centroid axis) over valid data.
-    fn build(
-        positions: Vec<DVec3>,
-        normals: Vec<DVec3>,
-        uvs: Vec<DVec2>,
-        triangles: Vec<[u32; 3]>,
-    ) -> Mesh {
+    fn build(positions: Vec<DVec3>, normals: Vec<DVec3>, uvs: Vec<DVec2>, triangles: Vec<[u32; 3]>) -> Mesh {
         let bounds: Vec<(DVec3, DVec3)> = triangles
             .iter()
             .map(|t| {
@@ -326,14 +291,7 @@ impl Mesh {
         let mut order: Vec<u32> = (0..triangles.len() as u32).collect();
         let mut bvh = Vec::with_capacity(2 * triangles.len() / LEAF_SIZE + 1);
         build_node(&mut bvh, &mut order, 0, &bounds);
-        Mesh {
-            positions,
-            normals,
-            uvs,
-            triangles,
-            bvh,
-            order,
-        }
+        Mesh { positions, normals, uvs, triangles, bvh, order }
     }
 
     /// Corner positions, normals and uvs of triangle `i` (None if out of range).
@@ -421,12 +379,7 @@ fn build_node(nodes: &mut Vec<Node>, order: &mut [u32], first: u32, bounds: &[(D
         chi = chi.max(centroid(i));
     }
     let here = nodes.len();
-    nodes.push(Node {
-        lo,
-        hi,
-        first,
-        count: order.len() as u32,
-    });
+    nodes.push(Node { lo, hi, first, count: order.len() as u32 });
     let extent = chi - clo;
     let axis = if extent.x >= extent.y && extent.x >= extent.z {
         0
@@ -440,9 +393,7 @@ fn build_node(nodes: &mut Vec<Node>, order: &mut [u32], first: u32, bounds: &[(D
         return;
     }
     let mid = order.len() / 2;
-    order.select_nth_unstable_by(mid, |&a, &b| {
-        centroid(a)[axis].total_cmp(&centroid(b)[axis])
-    });
+    order.select_nth_unstable_by(mid, |&a, &b| centroid(a)[axis].total_cmp(&centroid(b)[axis]));
     let (left, right) = order.split_at_mut(mid);
     build_node(nodes, left, first, bounds);
     let second = nodes.len() as u32;
@@ -523,46 +474,23 @@ pub fn intersect(shape: &Shape, origin: DVec3, dir: DVec3) -> Option<Hit> {
         Shape::Mesh(mesh) => return mesh.intersect(origin, dir),
         Shape::Sphere { centre, radius } => {
             let o = origin - *centre;
-            first_root(
-                quadratic(dir.dot(dir), 2.0 * o.dot(dir), o.dot(o) - radius * radius),
-                |_| true,
-            )
+            first_root(quadratic(dir.dot(dir), 2.0 * o.dot(dir), o.dot(o) - radius * radius), |_| true)
         }
-        Shape::Cylinder {
-            base,
-            axis,
-            radius,
-            height,
-        } => {
+        Shape::Cylinder { base, axis, radius, height } => {
             let o = origin - *base;
             let (op, dp) = (perp(o, *axis), perp(dir, *axis));
-            first_root(
-                quadratic(dp.dot(dp), 2.0 * op.dot(dp), op.dot(op) - radius * radius),
-                |t| (0.0..=*height).contains(&(o + t * dir).dot(*axis)),
-            )
+            first_root(quadratic(dp.dot(dp), 2.0 * op.dot(dp), op.dot(op) - radius * radius), |t| {
+                (0.0..=*height).contains(&(o + t * dir).dot(*axis))
+            })
         }
-        Shape::Torus {
-            centre,
-            axis,
-            major,
-            minor,
-        } => torus_root(origin - *centre, dir, *axis, *major, *minor),
-        Shape::Plane {
-            point,
-            normal,
-            extent,
-        } => {
+        Shape::Torus { centre, axis, major, minor } => torus_root(origin - *centre, dir, *axis, *major, *minor),
+        Shape::Plane { point, normal, extent } => {
             let t = (*point - origin).dot(*normal) / dir.dot(*normal);
             let (ex, ey) = frame(*normal);
             let q = origin + t * dir - *point;
             (t > T_MIN && q.dot(ex).abs() <= *extent && q.dot(ey).abs() <= *extent).then_some(t)
         }
-        Shape::Paraboloid {
-            focus,
-            axis,
-            focal_length: f,
-            radius,
-        } => {
+        Shape::Paraboloid { focus, axis, focal_length: f, radius } => {
             let o = origin - *focus;
             let (op, dp) = (perp(o, *axis), perp(dir, *axis));
             first_root(
@@ -579,16 +507,7 @@ pub fn intersect(shape: &Shape, origin: DVec3, dir: DVec3) -> Option<Hit> {
     let field = normal_field(shape, point);
     let normal = if field.dot(dir) > 0.0 { -field } else { field };
     let (uv, dp_du, dp_dv) = parameters(shape, point);
-    Some(Hit {
-        t,
-        point,
-        normal,
-        unit_normal: normal.normalize_or_zero(),
-        uv,
-        dp_du,
-        dp_dv,
-        triangle: None,
-    })
+    Some(Hit { t, point, normal, unit_normal: normal.normalize_or_zero(), uv, dp_du, dp_dv, triangle: None })
 }
 
 /// dP and dn_I for one-pixel steps, where `v` is the ray direction given to [`intersect`]
@@ -620,11 +539,7 @@ pub fn pixel_derivatives(
     };
     let step = |dv: DVec3| {
         let vn = v.dot(geometric);
-        let dt = if vn != 0.0 {
-            -hit.t * dv.dot(geometric) / vn
-        } else {
-            0.0
-        };
+        let dt = if vn != 0.0 { -hit.t * dv.dot(geometric) / vn } else { 0.0 };
         hit.t * dv + dt * v
     };
     let (dp_dx, dp_dy) = (step(dv_dx), step(dv_dy));
@@ -641,23 +556,11 @@ pub fn pixel_derivatives(
         }
         (Shape::Mesh(_), None) => (DVec3::ZERO, DVec3::ZERO),
         _ => {
-            let s = if hit.normal.dot(normal_field(shape, hit.point)) < 0.0 {
-                -1.0
-            } else {
-                1.0
-            };
-            (
-                s * shape_operator(shape, hit.point, dp_dx),
-                s * shape_operator(shape, hit.point, dp_dy),
-            )
+            let s = if hit.normal.dot(normal_field(shape, hit.point)) < 0.0 { -1.0 } else { 1.0 };
+            (s * shape_operator(shape, hit.point, dp_dx), s * shape_operator(shape, hit.point, dp_dy))
         }
     };
-    PixelDerivatives {
-        dn_dx,
-        dn_dy,
-        dp_dx,
-        dp_dy,
-    }
+    PixelDerivatives { dn_dx, dn_dy, dp_dx, dp_dy }
 }
 
 /// The component of `x` perpendicular to the unit `axis`.
@@ -674,11 +577,7 @@ fn frame(axis: DVec3) -> (DVec3, DVec3) {
 /// Real roots of `a t^2 + b t + c`, ascending (a = 0: the linear root).
 fn quadratic(a: f64, b: f64, c: f64) -> ([f64; 2], usize) {
     if a == 0.0 {
-        return if b != 0.0 {
-            ([-c / b, 0.0], 1)
-        } else {
-            ([0.0; 2], 0)
-        };
+        return if b != 0.0 { ([-c / b, 0.0], 1) } else { ([0.0; 2], 0) };
     }
     let disc = b * b - 4.0 * a * c;
     if disc < 0.0 {
@@ -727,9 +626,7 @@ fn torus_root(o: DVec3, dir: DVec3, axis: DVec3, major: f64, minor: f64) -> Opti
 
 /// `(p(x), p'(x))` for ascending coefficients.
 fn horner(c: &[f64], x: f64) -> (f64, f64) {
-    c.iter()
-        .rev()
-        .fold((0.0, 0.0), |(f, df), &ci| (f * x + ci, df * x + f))
+    c.iter().rev().fold((0.0, 0.0), |(f, df), &ci| (f * x + ci, df * x + f))
 }
 
 /// Real roots in (lo, hi] of the polynomial with ascending coefficients `c` (degree 1 to 4),
@@ -781,11 +678,7 @@ fn bracketed_root(c: &[f64], mut a: f64, mut b: f64) -> Option<f64> {
             b = x;
         }
         let newton = x - f / df;
-        let next = if newton > a && newton < b {
-            newton
-        } else {
-            0.5 * (a + b)
-        };
+        let next = if newton > a && newton < b { newton } else { 0.5 * (a + b) };
         if next == x {
             break;
         }
@@ -799,25 +692,13 @@ fn bracketed_root(c: &[f64], mut a: f64, mut b: f64) -> Option<f64> {
 fn normal_field(shape: &Shape, p: DVec3) -> DVec3 {
     match shape {
         Shape::Sphere { centre, radius } => (p - *centre) / *radius,
-        Shape::Cylinder {
-            base, axis, radius, ..
-        } => perp(p - *base, *axis) / *radius,
-        Shape::Torus {
-            centre,
-            axis,
-            major,
-            minor,
-        } => {
+        Shape::Cylinder { base, axis, radius, .. } => perp(p - *base, *axis) / *radius,
+        Shape::Torus { centre, axis, major, minor } => {
             let q = p - *centre;
             (q - *major * perp(q, *axis).normalize_or_zero()) / *minor
         }
         Shape::Plane { normal, .. } => *normal,
-        Shape::Paraboloid {
-            focus,
-            axis,
-            focal_length,
-            ..
-        } => *axis - perp(p - *focus, *axis) / (2.0 * focal_length),
+        Shape::Paraboloid { focus, axis, focal_length, .. } => *axis - perp(p - *focus, *axis) / (2.0 * focal_length),
         Shape::Mesh(_) => DVec3::ZERO,
     }
 }
@@ -828,21 +709,14 @@ fn shape_operator(shape: &Shape, p: DVec3, dp: DVec3) -> DVec3 {
     match shape {
         Shape::Sphere { radius, .. } => dp / *radius,
         Shape::Cylinder { axis, radius, .. } => perp(dp, *axis) / *radius,
-        Shape::Torus {
-            centre,
-            axis,
-            major,
-            minor,
-        } => {
+        Shape::Torus { centre, axis, major, minor } => {
             let qp = perp(p - *centre, *axis);
             let (rho, dqp) = (qp.length(), perp(dp, *axis));
             let chat = qp / rho;
             let dc = (*major / rho) * (dqp - chat * chat.dot(dqp));
             (dp - dc) / *minor
         }
-        Shape::Paraboloid {
-            axis, focal_length, ..
-        } => -perp(dp, *axis) / (2.0 * focal_length),
+        Shape::Paraboloid { axis, focal_length, .. } => -perp(dp, *axis) / (2.0 * focal_length),
         Shape::Plane { .. } | Shape::Mesh(_) => DVec3::ZERO,
     }
 }
@@ -855,30 +729,15 @@ fn parameters(shape: &Shape, p: DVec3) -> (DVec2, DVec3, DVec3) {
             let q = (p - *centre) / *radius;
             let (lat, lon) = (q.y.clamp(-1.0, 1.0).asin(), (-q.z).atan2(q.x));
             let (sl, cl, so, co) = (lat.sin(), lat.cos(), lon.sin(), lon.cos());
-            (
-                DVec2::new(lon, lat) * *radius,
-                DVec3::new(-cl * so, 0.0, -cl * co),
-                DVec3::new(-sl * co, cl, sl * so),
-            )
+            (DVec2::new(lon, lat) * *radius, DVec3::new(-cl * so, 0.0, -cl * co), DVec3::new(-sl * co, cl, sl * so))
         }
-        Shape::Cylinder {
-            base, axis, radius, ..
-        } => {
+        Shape::Cylinder { base, axis, radius, .. } => {
             let (ex, ey) = frame(*axis);
             let q = p - *base;
             let phi = q.dot(ey).atan2(q.dot(ex));
-            (
-                DVec2::new(phi * radius, q.dot(*axis)),
-                ey * phi.cos() - ex * phi.sin(),
-                *axis,
-            )
+            (DVec2::new(phi * radius, q.dot(*axis)), ey * phi.cos() - ex * phi.sin(), *axis)
         }
-        Shape::Torus {
-            centre,
-            axis,
-            major,
-            minor,
-        } => {
+        Shape::Torus { centre, axis, major, minor } => {
             let (ex, ey) = frame(*axis);
             let q = p - *centre;
             let phi = q.dot(ey).atan2(q.dot(ex));
@@ -896,20 +755,11 @@ fn parameters(shape: &Shape, p: DVec3) -> (DVec2, DVec3, DVec3) {
             let q = p - *point;
             (DVec2::new(q.dot(ex), q.dot(ey)), ex, ey)
         }
-        Shape::Paraboloid {
-            focus,
-            axis,
-            focal_length,
-            ..
-        } => {
+        Shape::Paraboloid { focus, axis, focal_length, .. } => {
             let (ex, ey) = frame(*axis);
             let q = p - *focus;
             let (x, y) = (q.dot(ex), q.dot(ey));
-            (
-                DVec2::new(x, y),
-                ex + *axis * (x / (2.0 * focal_length)),
-                ey + *axis * (y / (2.0 * focal_length)),
-            )
+            (DVec2::new(x, y), ex + *axis * (x / (2.0 * focal_length)), ey + *axis * (y / (2.0 * focal_length)))
         }
         Shape::Mesh(_) => (DVec2::ZERO, DVec3::ZERO, DVec3::ZERO),
     }
@@ -918,19 +768,13 @@ fn parameters(shape: &Shape, p: DVec3) -> (DVec2, DVec3, DVec3) {
 /// A grid mesh over angles (phi, theta) in [-pi, pi] x [theta0, theta1]: `segments + 1`
 /// columns by `rings + 1` rows (the seam duplicated), two triangles per cell, counter-
 /// clockwise about the outward normal.
-fn grid_mesh(
-    segments: u32,
-    rings: u32,
-    theta: (f64, f64),
-    vertex: impl Fn(f64, f64) -> (DVec3, DVec3, DVec2),
-) -> Mesh {
+fn grid_mesh(segments: u32, rings: u32, theta: (f64, f64), vertex: impl Fn(f64, f64) -> (DVec3, DVec3, DVec2)) -> Mesh {
     let (segments, rings) = (segments.clamp(3, 4096), rings.clamp(3, 4096));
     let (mut positions, mut normals, mut uvs) = (Vec::new(), Vec::new(), Vec::new());
     for j in 0..=rings {
         let th = theta.0 + (theta.1 - theta.0) * f64::from(j) / f64::from(rings);
         for i in 0..=segments {
-            let phi =
-                -std::f64::consts::PI + std::f64::consts::TAU * f64::from(i) / f64::from(segments);
+            let phi = -std::f64::consts::PI + std::f64::consts::TAU * f64::from(i) / f64::from(segments);
             let (p, n, uv) = vertex(phi, th);
             positions.push(p);
             normals.push(n);
@@ -952,29 +796,13 @@ fn grid_mesh(
 
 /// A tessellated torus with the analytic torus's positions, unit normals and uvs at the
 /// vertices: `segments` cells around the axis, `rings` around the tube (3 to 4096 each).
-pub fn tessellate_torus(
-    centre: DVec3,
-    axis: DVec3,
-    major: f64,
-    minor: f64,
-    segments: u32,
-    rings: u32,
-) -> Mesh {
+pub fn tessellate_torus(centre: DVec3, axis: DVec3, major: f64, minor: f64, segments: u32, rings: u32) -> Mesh {
     let (ex, ey) = frame(axis);
-    grid_mesh(
-        segments,
-        rings,
-        (-std::f64::consts::PI, std::f64::consts::PI),
-        |phi, theta| {
-            let radial = ex * phi.cos() + ey * phi.sin();
-            let n = radial * theta.cos() + axis * theta.sin();
-            (
-                centre + radial * major + n * minor,
-                n,
-                DVec2::new(phi * major, theta * minor),
-            )
-        },
-    )
+    grid_mesh(segments, rings, (-std::f64::consts::PI, std::f64::consts::PI), |phi, theta| {
+        let radial = ex * phi.cos() + ey * phi.sin();
+        let n = radial * theta.cos() + axis * theta.sin();
+        (centre + radial * major + n * minor, n, DVec2::new(phi * major, theta * minor))
+    })
 }
 
 /// A tessellated sphere with the analytic sphere's positions, unit normals and uvs at the
@@ -997,10 +825,8 @@ fn vec3<T: Copy + Into<f64>>(s: &[T], i: usize) -> DVec3 {
 pub fn load_obj(path: impl AsRef<Path>) -> Result<Mesh, String> {
     let path = path.as_ref();
     let name = path.display();
-    let (models, _materials) =
-        tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS).map_err(|e| format!("{name}: {e}"))?;
-    let (mut positions, mut normals, mut uvs, mut triangles) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (models, _materials) = tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS).map_err(|e| format!("{name}: {e}"))?;
+    let (mut positions, mut normals, mut uvs, mut triangles) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for model in &models {
         let m = &model.mesh;
         let count = m.positions.len() / 3;
@@ -1008,14 +834,10 @@ pub fn load_obj(path: impl AsRef<Path>) -> Result<Mesh, String> {
             continue;
         }
         if m.normals.len() != 3 * count {
-            return Err(format!(
-                "{name}: model '{}' has no vertex normals (vn)",
-                model.name
-            ));
+            return Err(format!("{name}: model '{}' has no vertex normals (vn)", model.name));
         }
-        let base = u32::try_from(positions.len() + count)
-            .map_err(|_| format!("{name}: too many vertices"))?
-            - count as u32;
+        let base =
+            u32::try_from(positions.len() + count).map_err(|_| format!("{name}: too many vertices"))? - count as u32;
         for i in 0..count {
             positions.push(vec3(&m.positions, i));
             normals.push(vec3(&m.normals, i));
@@ -1053,16 +875,8 @@ mod tests {
         let cam = Camera::look_at(200, 100, 90.0, DVec3::ZERO, -DVec3::Z, DVec3::Y).unwrap();
         assert!(close(cam.right, DVec3::X, 1e-15) && close(cam.up, DVec3::Y, 1e-15));
         assert!((cam.z0 - 50.0).abs() < 1e-12);
-        assert!(close(
-            cam.view(100.0, 50.0),
-            DVec3::new(0.0, 0.0, -50.0),
-            1e-12
-        ));
-        assert!(close(
-            cam.view(100.5, 49.5),
-            DVec3::new(0.5, 0.5, -50.0),
-            1e-12
-        ));
+        assert!(close(cam.view(100.0, 50.0), DVec3::new(0.0, 0.0, -50.0), 1e-12));
+        assert!(close(cam.view(100.5, 49.5), DVec3::new(0.5, 0.5, -50.0), 1e-12));
         let (px, py, depth) = cam.project(cam.eye + 3.0 * cam.view(10.25, 20.5)).unwrap();
         assert!((px - 10.25).abs() < 1e-9 && (py - 20.5).abs() < 1e-9);
         assert!((depth - 150.0).abs() < 1e-9);
@@ -1081,10 +895,7 @@ mod tests {
     fn sphere_hit_by_hand() {
         // Sphere at (0, 0, -5), radius 3; the ray down -z through x = 0, y = 1.8 enters at
         // (0, 1.8, -2.6) = centre + 3 (0, 0.6, 0.8): t = 12.6, normal (0, 0.6, 0.8).
-        let s = Shape::Sphere {
-            centre: DVec3::new(0.0, 0.0, -5.0),
-            radius: 3.0,
-        };
+        let s = Shape::Sphere { centre: DVec3::new(0.0, 0.0, -5.0), radius: 3.0 };
         let hit = intersect(&s, DVec3::new(0.0, 1.8, 10.0), DVec3::new(0.0, 0.0, -2.0)).unwrap();
         assert!((hit.t - 6.3).abs() < 1e-12);
         assert!(close(hit.point, DVec3::new(0.0, 1.8, -2.6), 1e-12));
@@ -1116,15 +927,11 @@ mod tests {
                     continue; // near the silhouette central differences lose accuracy
                 }
                 let at = |x: f64, y: f64| {
-                    intersect(shape, cam.eye, cam.view(x, y))
-                        .filter(|n| (n.t - hit.t).abs() < 1e-2 * hit.t)
+                    intersect(shape, cam.eye, cam.view(x, y)).filter(|n| (n.t - hit.t).abs() < 1e-2 * hit.t)
                 };
-                let (Some(r), Some(l), Some(u), Some(d)) = (
-                    at(px + h, py),
-                    at(px - h, py),
-                    at(px, py - h),
-                    at(px, py + h),
-                ) else {
+                let (Some(r), Some(l), Some(u), Some(d)) =
+                    (at(px + h, py), at(px - h, py), at(px, py - h), at(px, py + h))
+                else {
                     continue;
                 };
                 let pd = pixel_derivatives(shape, &hit, cam, v, cam.right, cam.up);
@@ -1132,10 +939,7 @@ mod tests {
                     let fd_n = (a.normal - b.normal) / (2.0 * h);
                     let fd_p = (a.point - b.point) / (2.0 * h);
                     let tol_n = 1e-6 * dn.length() + 1e-10 * hit.normal.length();
-                    assert!(
-                        close(dn, fd_n, tol_n),
-                        "{shape:?} ({px}, {py}): dn {dn} vs {fd_n}"
-                    );
+                    assert!(close(dn, fd_n, tol_n), "{shape:?} ({px}, {py}): dn {dn} vs {fd_n}");
                     assert!(close(dp, fd_p, 1e-6 * dp.length()), "dp {dp} vs {fd_p}");
                     // The tangents carry the uv change (away from the uv seam).
                     if (a.uv - b.uv).length() < 0.5 {
@@ -1155,38 +959,17 @@ mod tests {
         let tilted = DVec3::new(0.2, 1.0, 0.1).normalize();
         let scenes = [
             (
-                Shape::Sphere {
-                    centre: DVec3::new(0.3, -0.2, 0.0),
-                    radius: 1.0,
-                },
+                Shape::Sphere { centre: DVec3::new(0.3, -0.2, 0.0), radius: 1.0 },
                 camera(DVec3::new(0.5, 1.0, 5.0), DVec3::ZERO),
             ),
             (
-                Shape::Cylinder {
-                    base: DVec3::new(0.0, -1.0, 0.0),
-                    axis: tilted,
-                    radius: 0.6,
-                    height: 2.0,
-                },
+                Shape::Cylinder { base: DVec3::new(0.0, -1.0, 0.0), axis: tilted, radius: 0.6, height: 2.0 },
                 camera(DVec3::new(0.5, 0.8, 4.0), DVec3::ZERO),
             ),
             (
                 // Looking into the open end: the inner wall, normal flipped.
-                Shape::Cylinder {
-                    base: DVec3::new(0.0, -1.0, 0.0),
-                    axis: DVec3::Y,
-                    radius: 0.6,
-                    height: 2.0,
-                },
-                Camera::look_at(
-                    32,
-                    24,
-                    30.0,
-                    DVec3::new(0.1, 3.0, 0.3),
-                    DVec3::new(0.0, -1.0, 0.0),
-                    DVec3::X,
-                )
-                .unwrap(),
+                Shape::Cylinder { base: DVec3::new(0.0, -1.0, 0.0), axis: DVec3::Y, radius: 0.6, height: 2.0 },
+                Camera::look_at(32, 24, 30.0, DVec3::new(0.1, 3.0, 0.3), DVec3::new(0.0, -1.0, 0.0), DVec3::X).unwrap(),
             ),
             (
                 Shape::Torus {
@@ -1198,11 +981,7 @@ mod tests {
                 camera(DVec3::new(0.0, 2.5, 4.0), DVec3::ZERO),
             ),
             (
-                Shape::Plane {
-                    point: DVec3::ZERO,
-                    normal: DVec3::new(0.1, 1.0, 0.2).normalize(),
-                    extent: 2.0,
-                },
+                Shape::Plane { point: DVec3::ZERO, normal: DVec3::new(0.1, 1.0, 0.2).normalize(), extent: 2.0 },
                 camera(DVec3::new(0.5, 2.0, 3.0), DVec3::ZERO),
             ),
             (
@@ -1236,12 +1015,7 @@ mod tests {
     fn parabolic_mirror_from_its_focus() {
         let axis = DVec3::new(0.3, -0.2, 1.0).normalize();
         let focus = DVec3::new(1.0, 2.0, -3.0);
-        let shape = Shape::Paraboloid {
-            focus,
-            axis,
-            focal_length: 1.0,
-            radius: 2.0,
-        };
+        let shape = Shape::Paraboloid { focus, axis, focal_length: 1.0, radius: 2.0 };
         let cam = Camera::look_at(16, 16, 100.0, focus, focus - axis, DVec3::Y).unwrap();
         for j in 0..16 {
             for i in 0..16 {
@@ -1254,10 +1028,7 @@ mod tests {
                 for (dv, dn) in [(cam.right, pd.dn_dx), (cam.up, pd.dn_dy)] {
                     let dr = reflected_derivative(v, n, dv, dn);
                     let scale = n.dot(n) * dv.length();
-                    assert!(
-                        dr.cross(r).length() <= 1e-9 * scale * r.length(),
-                        "{dr} vs {r}"
-                    );
+                    assert!(dr.cross(r).length() <= 1e-9 * scale * r.length(), "{dr} vs {r}");
                     // Each contribution alone is far from parallel: they cancel.
                     let aperture = reflected_derivative(v, n, dv, DVec3::ZERO);
                     assert!(aperture.cross(r).length() >= 1e-2 * scale * r.length());
@@ -1275,15 +1046,7 @@ mod tests {
     fn mesh_normal_is_affine_in_screen_space() {
         let mesh = torus_mesh(24, 12);
         let shape = Shape::Mesh(mesh.clone());
-        let cam = Camera::look_at(
-            64,
-            48,
-            40.0,
-            DVec3::new(0.0, 2.5, 4.0),
-            DVec3::ZERO,
-            DVec3::Y,
-        )
-        .unwrap();
+        let cam = Camera::look_at(64, 48, 40.0, DVec3::new(0.0, 2.5, 4.0), DVec3::ZERO, DVec3::Y).unwrap();
         let mut checked = 0;
         for j in 0..cam.height {
             for i in 0..cam.width {
@@ -1318,11 +1081,7 @@ mod tests {
                     want_x += cam.z0 * grad[k].0 * n[k] / q[k].2;
                     want_y -= cam.z0 * grad[k].1 * n[k] / q[k].2; // y up = py down
                 }
-                assert!(
-                    close(pd.dn_dx, want_x, 1e-9 * want_x.length()),
-                    "{} {want_x}",
-                    pd.dn_dx
-                );
+                assert!(close(pd.dn_dx, want_x, 1e-9 * want_x.length()), "{} {want_x}", pd.dn_dx);
                 assert!(close(pd.dn_dy, want_y, 1e-9 * want_y.length()));
                 // One pixel right and one up, inside the same triangle.
                 for (x, y, dn) in [(px + 1.0, py, pd.dn_dx), (px, py - 1.0, pd.dn_dy)] {
@@ -1332,11 +1091,7 @@ mod tests {
                     if next.triangle != hit.triangle {
                         continue;
                     }
-                    assert!(close(
-                        hit.normal,
-                        next.normal - dn,
-                        1e-9 * hit.normal.length()
-                    ));
+                    assert!(close(hit.normal, next.normal - dn, 1e-9 * hit.normal.length()));
                     checked += 1;
                 }
             }
@@ -1348,12 +1103,7 @@ mod tests {
     fn bvh_agrees_with_brute_force_and_the_analytic_torus() {
         let mesh = torus_mesh(48, 24);
         let axis = DVec3::new(0.1, 1.0, 0.3).normalize();
-        let exact = Shape::Torus {
-            centre: DVec3::ZERO,
-            axis,
-            major: 1.0,
-            minor: 0.35,
-        };
+        let exact = Shape::Torus { centre: DVec3::ZERO, axis, major: 1.0, minor: 0.35 };
         let shape = Shape::Mesh(mesh.clone());
         let cam = camera(DVec3::new(0.0, 2.5, 4.0), DVec3::ZERO);
         let mut hits = 0;
@@ -1385,13 +1135,7 @@ mod tests {
     fn mesh_validation_and_obj_loading() {
         let tri = vec![[0, 1, 2]];
         let p = vec![DVec3::ZERO, DVec3::X, DVec3::Y];
-        assert!(Mesh::new(
-            p.clone(),
-            vec![DVec3::Z; 3],
-            vec![DVec2::ZERO; 3],
-            tri.clone()
-        )
-        .is_ok());
+        assert!(Mesh::new(p.clone(), vec![DVec3::Z; 3], vec![DVec2::ZERO; 3], tri.clone()).is_ok());
         assert!(Mesh::new(p.clone(), vec![DVec3::Z; 2], vec![DVec2::ZERO; 3], tri).is_err());
         assert!(Mesh::new(p, vec![DVec3::Z; 3], vec![DVec2::ZERO; 3], vec![[0, 1, 3]]).is_err());
 
@@ -1420,21 +1164,9 @@ mod tests {
     #[test]
     fn shape_validation() {
         let bad = [
-            Shape::Sphere {
-                centre: DVec3::ZERO,
-                radius: 0.0,
-            },
-            Shape::Torus {
-                centre: DVec3::ZERO,
-                axis: DVec3::Y,
-                major: 0.3,
-                minor: 0.5,
-            },
-            Shape::Plane {
-                point: DVec3::ZERO,
-                normal: DVec3::new(0.0, 2.0, 0.0),
-                extent: 1.0,
-            },
+            Shape::Sphere { centre: DVec3::ZERO, radius: 0.0 },
+            Shape::Torus { centre: DVec3::ZERO, axis: DVec3::Y, major: 0.3, minor: 0.5 },
+            Shape::Plane { point: DVec3::ZERO, normal: DVec3::new(0.0, 2.0, 0.0), extent: 1.0 },
         ];
         assert!(bad.iter().all(|s| s.validate().is_err()));
     }

@@ -1,8 +1,8 @@
 //! The `footprint` command line: see `footprint --help`.
 
 use clap::{Parser, Subcommand};
-use footprint_sim::eval::{self, Engine};
 use footprint_sim::demo;
+use footprint_sim::eval::{self, Engine};
 use footprint_sim::formats::{Format, TableMode};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -154,7 +154,8 @@ fn main() -> ExitCode {
         },
         Command::Demo { out, quick, dump } => {
             let command = std::env::args().collect::<Vec<_>>().join(" ");
-            let opts = if quick { footprint_sim::study::Options::quick() } else { footprint_sim::study::Options::full() };
+            let opts =
+                if quick { footprint_sim::study::Options::quick() } else { footprint_sim::study::Options::full() };
             let result = demo::builtin_scenes()
                 .and_then(|paths| demo::load_worlds(&paths, quick))
                 .and_then(|worlds| demo::run(&worlds, &opts, &out, dump, &command));

@@ -119,7 +119,10 @@ pub fn count_ops<E: footprint_core::Effects, V: footprint_core::eigen::Eigenvect
 
 fn to_counted(f: &crate::fragment::FragmentF64) -> footprint_core::Fragment<Counted> {
     let (g, _) = crate::convert::fragment::<f64>(f);
-    let b3 = |b: footprint_core::math::Vec3<f64>| footprint_core::math::Block { mantissa: b.mantissa.map(Counted), exp: b.exp };
+    let b3 = |b: footprint_core::math::Vec3<f64>| footprint_core::math::Block {
+        mantissa: b.mantissa.map(Counted),
+        exp: b.exp,
+    };
     footprint_core::Fragment {
         v: b3(g.v),
         dv_dx: b3(g.dv_dx),
@@ -133,7 +136,10 @@ fn to_counted(f: &crate::fragment::FragmentF64) -> footprint_core::Fragment<Coun
         rotation: g.rotation.map(|r| r.map(Counted)),
         face_size_log2: g.face_size_log2,
         max_aniso_log2: g.max_aniso_log2,
-        pixel_radius: footprint_core::math::Block { mantissa: g.pixel_radius.mantissa.map(Counted), exp: g.pixel_radius.exp },
+        pixel_radius: footprint_core::math::Block {
+            mantissa: g.pixel_radius.mantissa.map(Counted),
+            exp: g.pixel_radius.exp,
+        },
     }
 }
 
@@ -152,14 +158,26 @@ pub fn table() -> String {
         let stages = with_effects!(set, E => count_ops::<E, Table<10>>(&g));
         let mut total = Ops::default();
         for (stage, o) in &stages {
-            s.push_str(&format!("| {name} | {stage} | {} | {} | {} | {} | {} | {} |\n", o.mul, o.add, o.div, o.sqrt, o.log2, o.round));
-            total = Ops { mul: total.mul + o.mul, add: total.add + o.add, div: total.div + o.div, sqrt: total.sqrt + o.sqrt, log2: total.log2 + o.log2, round: total.round + o.round };
+            s.push_str(&format!(
+                "| {name} | {stage} | {} | {} | {} | {} | {} | {} |\n",
+                o.mul, o.add, o.div, o.sqrt, o.log2, o.round
+            ));
+            total = Ops {
+                mul: total.mul + o.mul,
+                add: total.add + o.add,
+                div: total.div + o.div,
+                sqrt: total.sqrt + o.sqrt,
+                log2: total.log2 + o.log2,
+                round: total.round + o.round,
+            };
         }
-        s.push_str(&format!("| {name} | **total** | **{}** | **{}** | **{}** | **{}** | **{}** | **{}** |\n", total.mul, total.add, total.div, total.sqrt, total.log2, total.round));
+        s.push_str(&format!(
+            "| {name} | **total** | **{}** | **{}** | **{}** | **{}** | **{}** | **{}** |\n",
+            total.mul, total.add, total.div, total.sqrt, total.log2, total.round
+        ));
     }
     s
 }
-
 
 #[cfg(test)]
 mod tests {

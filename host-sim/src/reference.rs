@@ -130,11 +130,7 @@ pub fn covariance(d: DMat2, me: DMat2, rough: [f64; 3], rho: f64) -> ([f64; 3], 
 pub fn eigen(k: [f64; 3], det_k: f64) -> (f64, f64, [f64; 2], bool) {
     let [a, b, c] = k;
     let l1 = (a + c + ((c - a).powi(2) + 4.0 * b * b).sqrt()) / 2.0;
-    let l2 = if l1 > 0.0 {
-        l1.min((det_k / l1).max(0.0))
-    } else {
-        0.0
-    };
+    let l2 = if l1 > 0.0 { l1.min((det_k / l1).max(0.0)) } else { 0.0 };
     let isotropic = c - a == 0.0 && b == 0.0;
     let r1 = if isotropic {
         DVec2::Y
@@ -150,12 +146,7 @@ pub fn eigen(k: [f64; 3], det_k: f64) -> (f64, f64, [f64; 2], bool) {
 /// p <= max_aniso with `p max(L2, 1) >= max(L1, 1)`, else max_aniso and aniso_clamped;
 /// `lod = log2(max(L2, L1/max_aniso))`, 0 for an argument under one texel, clamped to
 /// log2(face_size) with lod_clamped. Returns (N, lod, aniso_clamped, lod_clamped).
-pub fn assemble(
-    lambda1: f64,
-    lambda2: f64,
-    face_size: u32,
-    max_aniso: u32,
-) -> (u32, f64, bool, bool) {
+pub fn assemble(lambda1: f64, lambda2: f64, face_size: u32, max_aniso: u32) -> (u32, f64, bool, bool) {
     let half = f64::from(face_size) / 2.0;
     let (t1, t2) = (lambda1 * half, lambda2 * half);
     let mut p = 1u32;
@@ -229,29 +220,14 @@ pub fn footprint(frag: &FragmentF64) -> FootprintF64 {
     flags.raise_if(tie, Flags::FACE_TIE);
     let [ju, jv] = face_jacobian(r, face);
     let [d0, d1, m0, m1] = cols.map(|c| DVec2::new(ju.dot(c), jv.dot(c)));
-    let (k, det) = covariance(
-        DMat2::from_cols(d0, d1),
-        DMat2::from_cols(m0, m1),
-        rough,
-        frag.pixel_radius,
-    );
+    let (k, det) = covariance(DMat2::from_cols(d0, d1), DMat2::from_cols(m0, m1), rough, frag.pixel_radius);
     let (l1, l2, major, isotropic) = eigen(k, det);
     flags.raise_if(isotropic, Flags::ISOTROPIC);
     let axes = [l1.sqrt(), l2.sqrt()];
-    let (probes, lod, aniso_clamped, lod_clamped) =
-        assemble(axes[0], axes[1], frag.face_size, frag.max_aniso);
+    let (probes, lod, aniso_clamped, lod_clamped) = assemble(axes[0], axes[1], frag.face_size, frag.max_aniso);
     flags.raise_if(aniso_clamped, Flags::ANISO_CLAMPED);
     flags.raise_if(lod_clamped, Flags::LOD_CLAMPED);
-    FootprintF64 {
-        face,
-        uv,
-        k,
-        axes,
-        major,
-        probes,
-        lod,
-        flags: flags.0,
-    }
+    FootprintF64 { face, uv, k, axes, major, probes, lod, flags: flags.0 }
 }
 
 /// Step 10: the N probes `centre + (k + 1/2 - N/2) (2 lambda1/N) r1`, k = 0..N-1; a probe
@@ -294,21 +270,8 @@ mod tests {
         f.dn_dy = DVec3::new(0.0, 0.001, 0.0);
         let fp = footprint(&f);
         assert_eq!((fp.face, fp.probes, fp.lod, fp.flags), (4, 2, 0.0, 0));
-        let got = [
-            fp.uv[0],
-            fp.uv[1],
-            fp.k[0],
-            fp.k[1],
-            fp.k[2],
-            fp.axes[0],
-            fp.axes[1],
-            fp.major[0],
-            fp.major[1],
-        ];
-        let want = [
-            0.58451, -0.29225, 1.8651e-5, -2.6207e-6, 1.4720e-5, 4.4679e-3, 3.6620e-3, 0.89443,
-            -0.44721,
-        ];
+        let got = [fp.uv[0], fp.uv[1], fp.k[0], fp.k[1], fp.k[2], fp.axes[0], fp.axes[1], fp.major[0], fp.major[1]];
+        let want = [0.58451, -0.29225, 1.8651e-5, -2.6207e-6, 1.4720e-5, 4.4679e-3, 3.6620e-3, 0.89443, -0.44721];
         for (g, w) in got.iter().zip(want) {
             assert!(close(*g, w, 5e-5), "{got:?}");
         }
@@ -325,21 +288,9 @@ mod tests {
     fn derivatives_match_central_differences() {
         let a = DMat3::from_euler(glam::EulerRot::XYZ, 0.3, -0.2, 0.1);
         let cases = [
-            (
-                DVec3::new(100.0, 50.0, -800.0),
-                DVec3::new(0.2, 0.1, 1.0),
-                DMat3::IDENTITY,
-            ),
-            (
-                DVec3::new(-300.0, 120.0, -500.0),
-                DVec3::new(0.5, -0.3, 0.8),
-                a,
-            ),
-            (
-                DVec3::new(40.0, -260.0, -300.0),
-                DVec3::new(-0.1, 0.7, 0.6),
-                a,
-            ),
+            (DVec3::new(100.0, 50.0, -800.0), DVec3::new(0.2, 0.1, 1.0), DMat3::IDENTITY),
+            (DVec3::new(-300.0, 120.0, -500.0), DVec3::new(0.5, -0.3, 0.8), a),
+            (DVec3::new(40.0, -260.0, -300.0), DVec3::new(-0.1, 0.7, 0.6), a),
         ];
         for (v, n, rot) in cases {
             let mut f = FragmentF64::new(v, n);
@@ -350,9 +301,7 @@ mod tests {
             let fp = footprint(&f);
             let h = 1e-4;
             let col = |dv: DVec3, dn: DVec3| {
-                (uv_on(fp.face, v + h * dv, n + h * dn, rot)
-                    - uv_on(fp.face, v - h * dv, n - h * dn, rot))
-                    / (2.0 * h)
+                (uv_on(fp.face, v + h * dv, n + h * dn, rot) - uv_on(fp.face, v - h * dv, n - h * dn, rot)) / (2.0 * h)
             };
             let d = DMat2::from_cols(col(f.dv_dx, f.dn_dx), col(f.dv_dy, f.dn_dy));
             let k = d * d.transpose();
@@ -375,19 +324,14 @@ mod tests {
     fn bump_term_matches_central_differences() {
         let (v, n_i) = (DVec3::new(-120.0, 80.0, -600.0), DVec3::new(0.1, 0.3, 2.0));
         let mut f = FragmentF64::new(v, n_i);
-        let bump = BumpF64 {
-            h: DVec3::new(1.0, 0.2, 0.0),
-            b: [0.05, -0.1],
-            rough: [0.02, 0.01, 0.03],
-        };
+        let bump = BumpF64 { h: DVec3::new(1.0, 0.2, 0.0), b: [0.05, -0.1], rough: [0.02, 0.01, 0.03] };
         f.bump = Some(bump);
         let fp = footprint(&f);
         let (e1, e2, _) = local_frame(n_i, bump.h);
         let nm = perturbed_normal(n_i, e1, e2, bump.b);
         let h = 1e-6;
         let col = |w: DVec3| {
-            (uv_on(fp.face, v, nm + h * w, DMat3::IDENTITY)
-                - uv_on(fp.face, v, nm - h * w, DMat3::IDENTITY))
+            (uv_on(fp.face, v, nm + h * w, DMat3::IDENTITY) - uv_on(fp.face, v, nm - h * w, DMat3::IDENTITY))
                 / (2.0 * h)
         };
         let bp = DMat2::from_cols(col(n_i.length() * e1), col(n_i.length() * e2))
@@ -398,8 +342,7 @@ mod tests {
             let c = reflected_derivative(v, nm, dv, DVec3::ZERO);
             DVec2::new(ju.dot(c), jv.dot(c))
         });
-        let k = DMat2::from_cols(dd[0], dd[1]) * DMat2::from_cols(dd[0], dd[1]).transpose()
-            + bp * bp.transpose();
+        let k = DMat2::from_cols(dd[0], dd[1]) * DMat2::from_cols(dd[0], dd[1]).transpose() + bp * bp.transpose();
         let scale = k.x_axis.x + k.y_axis.y;
         for (g, w) in fp.k.iter().zip([k.x_axis.x, k.y_axis.x, k.y_axis.y]) {
             assert!((g - w).abs() <= 1e-6 * scale, "{:?} vs {k:?}", fp.k);
@@ -409,10 +352,7 @@ mod tests {
 
     #[test]
     fn degenerate_inputs() {
-        for (v, n) in [
-            (DVec3::new(1.0, 2.0, -3.0), DVec3::ZERO),
-            (DVec3::ZERO, DVec3::Z),
-        ] {
+        for (v, n) in [(DVec3::new(1.0, 2.0, -3.0), DVec3::ZERO), (DVec3::ZERO, DVec3::Z)] {
             let fp = footprint(&FragmentF64::new(v, n));
             let want = FootprintF64 {
                 face: 4,
@@ -434,32 +374,14 @@ mod tests {
         let mut f = FragmentF64::new(DVec3::new(64.0, 0.0, -64.0), DVec3::Z);
         f.dv_dx = DVec3::new(4.0, 0.0, 0.0);
         let fp = footprint(&f);
-        assert_eq!(
-            (fp.face, fp.uv, fp.flags),
-            (4, [1.0, 0.0], Flags::FACE_TIE.0)
-        );
-        assert_eq!(
-            (fp.k, fp.axes, fp.major),
-            (
-                [1.0 / 256.0, 0.0, 1.0 / 4096.0],
-                [1.0 / 16.0, 1.0 / 64.0],
-                [1.0, 0.0]
-            )
-        );
+        assert_eq!((fp.face, fp.uv, fp.flags), (4, [1.0, 0.0], Flags::FACE_TIE.0));
+        assert_eq!((fp.k, fp.axes, fp.major), ([1.0 / 256.0, 0.0, 1.0 / 4096.0], [1.0 / 16.0, 1.0 / 64.0], [1.0, 0.0]));
         assert_eq!((fp.probes, fp.lod), (4, 2.0));
         // Probes at u = 1 + (k - 3/2)/32; the outer two continue on +x at u = -1/|1 + t|.
         let p = probes(&fp);
-        let want = [
-            (4, 1.0 - 3.0 / 64.0),
-            (4, 1.0 - 1.0 / 64.0),
-            (0, -64.0 / 65.0),
-            (0, -64.0 / 67.0),
-        ];
+        let want = [(4, 1.0 - 3.0 / 64.0), (4, 1.0 - 1.0 / 64.0), (0, -64.0 / 65.0), (0, -64.0 / 67.0)];
         for ((face, uv), (wf, wu)) in p.iter().zip(want) {
-            assert!(
-                *face == wf && close(uv[0], wu, 1e-15) && uv[1] == 0.0,
-                "{p:?}"
-            );
+            assert!(*face == wf && close(uv[0], wu, 1e-15) && uv[1] == 0.0, "{p:?}");
         }
     }
 
@@ -467,14 +389,8 @@ mod tests {
     fn isotropic_mirror_head_on() {
         // v_r = (0, 0, 64), D = diag(1, -1)/64: K = I/4096, L = 4 texels, lod 2.
         let fp = footprint(&FragmentF64::new(DVec3::new(0.0, 0.0, -64.0), DVec3::Z));
-        assert_eq!(
-            (fp.face, fp.uv, fp.k),
-            (4, [0.0, 0.0], [1.0 / 4096.0, 0.0, 1.0 / 4096.0])
-        );
-        assert_eq!(
-            (fp.axes, fp.major, fp.probes, fp.lod),
-            ([1.0 / 64.0; 2], [0.0, 1.0], 1, 2.0)
-        );
+        assert_eq!((fp.face, fp.uv, fp.k), (4, [0.0, 0.0], [1.0 / 4096.0, 0.0, 1.0 / 4096.0]));
+        assert_eq!((fp.axes, fp.major, fp.probes, fp.lod), ([1.0 / 64.0; 2], [0.0, 1.0], 1, 2.0));
         assert_eq!(fp.flags, Flags::ISOTROPIC.0);
     }
 
@@ -483,17 +399,10 @@ mod tests {
         let (e1, e2, fb) = local_frame(DVec3::new(0.0, 0.0, 3.0), DVec3::Z);
         assert!(fb && e1 == -DVec3::Y && e2 == DVec3::X); // h := x (tie x over y): e1 = x cross z
         let mut f = FragmentF64::new(DVec3::new(0.0, 0.0, -1.0), DVec3::Z);
-        f.bump = Some(BumpF64 {
-            h: DVec3::ZERO,
-            b: [0.0, 0.0],
-            rough: [0.0; 3],
-        });
+        f.bump = Some(BumpF64 { h: DVec3::ZERO, b: [0.0, 0.0], rough: [0.0; 3] });
         f.v = DVec3::new(0.0, 0.0, 1.0);
         let fp = footprint(&f);
-        assert_eq!(
-            fp.flags,
-            (Flags::FRAME_FALLBACK | Flags::BACKFACING | Flags::ISOTROPIC).0
-        );
+        assert_eq!(fp.flags, (Flags::FRAME_FALLBACK | Flags::BACKFACING | Flags::ISOTROPIC).0);
         assert_eq!((fp.face, fp.probes, fp.lod), (5, 1, 8.0));
         assert_eq!(assemble(1.0, 1e-6, 512, 16), (16, 4.0, true, false));
         assert_eq!(assemble(8.0, 8.0, 512, 16), (1, 9.0, false, true));

@@ -171,7 +171,11 @@ fn shade(world: &World, fp: &FootprintF64) -> [f32; 3] {
 /// Runs `pixel` over every pixel, rows in parallel.
 fn per_pixel<T: Send>(world: &World, pixel: impl Fn(u32, u32) -> T + Sync) -> Vec<T> {
     let (w, h) = (world.camera.width, world.camera.height);
-    (0..h).into_par_iter().flat_map_iter(|y| (0..w).map(move |x| (x, y)).collect::<Vec<_>>()).map(|(x, y)| pixel(x, y)).collect()
+    (0..h)
+        .into_par_iter()
+        .flat_map_iter(|y| (0..w).map(move |x| (x, y)).collect::<Vec<_>>())
+        .map(|(x, y)| pixel(x, y))
+        .collect()
 }
 
 /// The seed of the ground truth's jitter (a supersampling ladder uses others).
@@ -195,10 +199,13 @@ pub fn render(world: &World, method: Method, params: &Params) -> Frame {
         Method::Point => per_pixel(world, |x, y| PixelOut { colour: point_sample(world, x, y), fp: None }),
         Method::Gpu => gpu_frame(world),
         Method::Reference => per_pixel(world, |x, y| footprint_pixel(world, x, y, params, None)),
-        Method::Core(format, table) => per_pixel(world, |x, y| footprint_pixel(world, x, y, params, Some((format, table)))),
-        Method::Supersample(spp, filter) => {
-            per_pixel(world, |x, y| PixelOut { colour: supersample(world, x, y, spp, filter, GROUND_TRUTH_SEED), fp: None })
+        Method::Core(format, table) => {
+            per_pixel(world, |x, y| footprint_pixel(world, x, y, params, Some((format, table))))
         }
+        Method::Supersample(spp, filter) => per_pixel(world, |x, y| PixelOut {
+            colour: supersample(world, x, y, spp, filter, GROUND_TRUTH_SEED),
+            fp: None,
+        }),
     };
     let seconds = start.elapsed().as_secs_f64();
     let mut image = Image::new(w, h);

@@ -28,7 +28,11 @@ pub fn write_scene(world: &World, run: &SceneRun, dir: &Path, dump: bool) -> Res
         imaging::write_png(&sub.join(format!("{m}-diff.png")), &diff, imaging::ToneMap::Clamp)?;
         if let Some(maps) = &r.frame.maps {
             let lod: Vec<f64> = maps.lod.iter().map(|x| *x as f64).collect();
-            imaging::write_png(&sub.join(format!("{m}-lod.png")), &imaging::heat_map(&lod, w, h, top.max(1.0)), imaging::ToneMap::Clamp)?;
+            imaging::write_png(
+                &sub.join(format!("{m}-lod.png")),
+                &imaging::heat_map(&lod, w, h, top.max(1.0)),
+                imaging::ToneMap::Clamp,
+            )?;
             if dump {
                 write_maps(&sub, &m, maps, w, h)?;
             }
@@ -36,9 +40,17 @@ pub fn write_scene(world: &World, run: &SceneRun, dir: &Path, dump: bool) -> Res
     }
     for e in &run.core_errors {
         let lod_max = e.lod[0].max(1.0 / 256.0);
-        imaging::write_png(&sub.join(format!("{}-lod-error.png", e.name)), &imaging::heat_map(&e.lod_error_map, w, h, lod_max), imaging::ToneMap::Clamp)?;
+        imaging::write_png(
+            &sub.join(format!("{}-lod-error.png", e.name)),
+            &imaging::heat_map(&e.lod_error_map, w, h, lod_max),
+            imaging::ToneMap::Clamp,
+        )?;
         let angle_max = e.angle[1].max(0.1);
-        imaging::write_png(&sub.join(format!("{}-angle-error.png", e.name)), &imaging::heat_map(&e.angle_error_map, w, h, angle_max), imaging::ToneMap::Clamp)?;
+        imaging::write_png(
+            &sub.join(format!("{}-angle-error.png", e.name)),
+            &imaging::heat_map(&e.angle_error_map, w, h, angle_max),
+            imaging::ToneMap::Clamp,
+        )?;
     }
     Ok(section(world, run))
 }
@@ -74,12 +86,12 @@ fn section(world: &World, run: &SceneRun) -> String {
         p.k3_scale,
         f.name()
     );
-    let shown: Vec<String> = std::iter::once("ground-truth-tent".to_string())
-        .chain(run.methods.iter().map(|r| r.method.name()))
-        .collect();
+    let shown: Vec<String> =
+        std::iter::once("ground-truth-tent".to_string()).chain(run.methods.iter().map(|r| r.method.name())).collect();
     let _ = writeln!(s, "| {} |", shown.join(" | "));
     let _ = writeln!(s, "|{}|", shown.iter().map(|_| "---").collect::<Vec<_>>().join("|"));
-    let _ = writeln!(s, "| {} |", shown.iter().map(|m| format!("![{m}]({name}/{m}.png)")).collect::<Vec<_>>().join(" | "));
+    let _ =
+        writeln!(s, "| {} |", shown.iter().map(|m| format!("![{m}]({name}/{m}.png)")).collect::<Vec<_>>().join(" | "));
     let diffs: Vec<String> = std::iter::once(String::new())
         .chain(run.methods.iter().map(|r| format!("![diff]({name}/{}-diff.png)", r.method.name())))
         .collect();
@@ -88,7 +100,16 @@ fn section(world: &World, run: &SceneRun) -> String {
     let _ = writeln!(s, "|---|---|---|---|---|---|");
     for r in &run.methods {
         let [b, t] = r.quality;
-        let _ = writeln!(s, "| {} | {:.2} | {:.4} | {:.2} | {:.4} | {:.1} |", r.method.name(), b.psnr, b.ssim, t.psnr, t.ssim, r.frame.seconds * 1e3);
+        let _ = writeln!(
+            s,
+            "| {} | {:.2} | {:.4} | {:.2} | {:.4} | {:.1} |",
+            r.method.name(),
+            b.psnr,
+            b.ssim,
+            t.psnr,
+            t.ssim,
+            r.frame.seconds * 1e3
+        );
     }
     let _ = writeln!(s, "\nPixel-radius study (Schilling f64 against each ground truth):\n");
     let _ = writeln!(s, "| pixel_radius | K3 weight | PSNR box | PSNR tent |\n|---|---|---|---|");
@@ -117,7 +138,11 @@ fn section(world: &World, run: &SceneRun) -> String {
         }
         let first = &run.core_errors[0].name;
         let _ = writeln!(s, "\n| lod error ({first}) | angle error ({first}) | lod map (f64) |\n|---|---|---|");
-        let _ = writeln!(s, "| ![]({name}/{first}-lod-error.png) | ![]({name}/{first}-angle-error.png) | ![]({name}/{}-lod.png) |", Method::Reference.name());
+        let _ = writeln!(
+            s,
+            "| ![]({name}/{first}-lod-error.png) | ![]({name}/{first}-angle-error.png) | ![]({name}/{}-lod.png) |",
+            Method::Reference.name()
+        );
     }
     let _ = writeln!(s, "\nSupersampling ladder against the {} ground truth:\n", f.name());
     let _ = writeln!(s, "| rays per pixel | PSNR (dB) | time per frame (ms) |\n|---|---|---|");
@@ -159,7 +184,10 @@ pub fn header(command: &str, gt_spp: u32, rows: &[String]) -> String {
     let _ = writeln!(s, "Command: `{command}`. Ground truth: {gt_spp} stratified rays per pixel, level-0 bilinear, exact normals and full-resolution bump geometry per ray; PSNR on interior pixels, SSIM with silhouettes taken from the ground truth; LDR maps clamped, HDR maps tone-mapped by Reinhard x/(1+x), both sRGB-encoded. Times are wall-clock on this machine with rayon over rows, single runs.\n");
     let _ = writeln!(s, "## Headline\n");
     let _ = writeln!(s, "The supersampling rate that reaches Schilling's (f64) PSNR, and its time over Schilling's:\n");
-    let _ = writeln!(s, "| scene | effects | point PSNR | GPU PSNR | Schilling PSNR | filter | rays per pixel to match | time ratio |");
+    let _ = writeln!(
+        s,
+        "| scene | effects | point PSNR | GPU PSNR | Schilling PSNR | filter | rays per pixel to match | time ratio |"
+    );
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
     for r in rows {
         let _ = writeln!(s, "{r}");

@@ -363,7 +363,11 @@ fn nonzero(v: [f64; 3], what: &str) -> Result<(), String> {
 }
 
 fn finite(v: [f64; 3], what: &str) -> Result<(), String> {
-    if v.iter().all(|x| x.is_finite()) { Ok(()) } else { Err(format!("{what} must be finite, not {v:?}")) }
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(format!("{what} must be finite, not {v:?}"))
+    }
 }
 
 /// The checks serde cannot make field by field.
@@ -463,7 +467,7 @@ cells = 16
         let e = err(&GOOD.replace("fov_deg = 40.0", "fov_deg = 40.0\nzoom = 2"));
         assert!(e.starts_with("scenes/t.toml:6:1:") && e.contains("zoom"), "{e}");
         let e = err(&GOOD.replace("fov_deg = 40.0", "fov_deg = \"wide\""));
-        assert!(e.starts_with("scenes/t.toml:5:") , "{e}");
+        assert!(e.starts_with("scenes/t.toml:5:"), "{e}");
         let e = err(&GOOD.replace("[64, 48]", "[1000000, 1000000]"));
         assert!(e.starts_with("scenes/t.toml:4:") && e.contains("8192"), "{e}");
         let e = err(&GOOD.replace("face_size = 64", "face_size = 0"));

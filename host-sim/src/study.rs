@@ -197,7 +197,8 @@ fn methods(opts: &Options) -> Vec<Method> {
 pub fn run(world: &World, opts: &Options, progress: &dyn Fn(&str)) -> SceneRun {
     let (w, h) = (world.camera.width, world.camera.height);
     progress("interior mask");
-    let interior: Vec<bool> = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| render::interior(world, x, y)).collect();
+    let interior: Vec<bool> =
+        (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| render::interior(world, x, y)).collect();
     progress("ground truth (box)");
     let gt_box = render::render(world, Method::Supersample(opts.ground_truth_spp, Filter::Box), &Params::default());
     progress("ground truth (tent)");
@@ -278,8 +279,16 @@ impl SceneRun {
 
     /// The flag names and their counts for a core run.
     pub fn flag_summary(e: &CoreErrors) -> String {
-        let parts: Vec<String> =
-            Flags::ALL.iter().enumerate().filter(|(i, _)| e.flags[*i] > 0).map(|(i, (_, n))| format!("{n} {}", e.flags[i])).collect();
-        if parts.is_empty() { "none".into() } else { parts.join(", ") }
+        let parts: Vec<String> = Flags::ALL
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| e.flags[*i] > 0)
+            .map(|(i, (_, n))| format!("{n} {}", e.flags[i]))
+            .collect();
+        if parts.is_empty() {
+            "none".into()
+        } else {
+            parts.join(", ")
+        }
     }
 }

@@ -37,7 +37,9 @@ fn dvec(v: [f64; 3]) -> DVec3 {
 
 /// The rotation of Euler angles in degrees, applied x first, then y, then z.
 pub fn euler_deg(r: [f64; 3]) -> DMat3 {
-    DMat3::from_rotation_z(r[2].to_radians()) * DMat3::from_rotation_y(r[1].to_radians()) * DMat3::from_rotation_x(r[0].to_radians())
+    DMat3::from_rotation_z(r[2].to_radians())
+        * DMat3::from_rotation_y(r[1].to_radians())
+        * DMat3::from_rotation_x(r[0].to_radians())
 }
 
 /// Builds the world of `scene`, its resolution divided by `downscale` (>= 1).
@@ -62,7 +64,9 @@ pub fn build(scene: Scene, downscale: u32) -> Result<World, String> {
                 segments.0,
                 rings.0,
             )),
-            None => Shape::Torus { centre: dvec(*centre), axis: dvec(*axis).normalize(), major: major.0, minor: minor.0 },
+            None => {
+                Shape::Torus { centre: dvec(*centre), axis: dvec(*axis).normalize(), major: major.0, minor: minor.0 }
+            }
         },
         ObjectSpec::Plane { point, normal, extent } => {
             Shape::Plane { point: dvec(*point), normal: dvec(*normal).normalize(), extent: extent.0 }
@@ -79,9 +83,12 @@ pub fn build(scene: Scene, downscale: u32) -> Result<World, String> {
         None => None,
         Some(b) => {
             let source = match &b.source {
-                BumpSourceSpec::Waves { amplitude, wavelength, directions, seed } => {
-                    BumpSource::Waves { amplitude: amplitude.0, wavelength: wavelength.0, directions: directions.0, seed: *seed }
-                }
+                BumpSourceSpec::Waves { amplitude, wavelength, directions, seed } => BumpSource::Waves {
+                    amplitude: amplitude.0,
+                    wavelength: wavelength.0,
+                    directions: directions.0,
+                    seed: *seed,
+                },
                 BumpSourceSpec::Scratches { count, depth, width, seed } => {
                     BumpSource::Scratches { count: count.0, depth: depth.0, width: width.0, seed: *seed }
                 }
@@ -121,7 +128,11 @@ pub fn build(scene: Scene, downscale: u32) -> Result<World, String> {
     let rotation = scene.environment.rotation_deg.filter(|r| r.iter().any(|a| *a != 0.0)).map(euler_deg);
     let curved = !matches!(shape, Shape::Plane { .. });
     let effects = match scene.effects {
-        Some(e) => EffectSet { curvature: e.curvature, bump: e.bump && bump.is_some(), rotation: e.rotation && rotation.is_some() },
+        Some(e) => EffectSet {
+            curvature: e.curvature,
+            bump: e.bump && bump.is_some(),
+            rotation: e.rotation && rotation.is_some(),
+        },
         None => EffectSet { curvature: curved, bump: bump.is_some(), rotation: rotation.is_some() },
     };
     Ok(World { max_aniso: scene.environment.max_aniso.0, scene, camera, shape, bump, env, rotation, effects, tone_map })

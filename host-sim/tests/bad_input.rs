@@ -44,7 +44,9 @@ fn render(name: &str, scene: &str, files: &[(&str, &[u8])], flags: &[&str]) -> (
         .args(flags)
         .output()
         .unwrap();
-    let written = std::fs::read_dir(&out).map(|d| d.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).collect()).unwrap_or_default();
+    let written = std::fs::read_dir(&out)
+        .map(|d| d.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).collect())
+        .unwrap_or_default();
     (o.status.code().unwrap_or(-1), String::from_utf8_lossy(&o.stderr).into_owned(), written)
 }
 
@@ -87,7 +89,8 @@ fn absurd_sizes_are_errors() {
 
 #[test]
 fn missing_files_are_named() {
-    let mesh = GOOD.replace("[object.sphere]\ncentre = [0.0, 0.0, 0.0]\nradius = 1.5", "[object.mesh]\nobj = \"nowhere.obj\"");
+    let mesh =
+        GOOD.replace("[object.sphere]\ncentre = [0.0, 0.0, 0.0]\nradius = 1.5", "[object.mesh]\nobj = \"nowhere.obj\"");
     assert_rejected("mesh", &mesh, &[], &["nowhere.obj"]);
     let faces = GOOD.replace(
         "[environment.map.checker]\nface_size = 16\ncells = 8",
@@ -105,7 +108,10 @@ fn truncated_and_non_images_are_named() {
         bytes
     };
     let equirect = |file: &str| {
-        GOOD.replace("[environment.map.checker]\nface_size = 16\ncells = 8", &format!("[environment.map.equirect]\nfile = \"{file}\"\nface_size = 16"))
+        GOOD.replace(
+            "[environment.map.checker]\nface_size = 16\ncells = 8",
+            &format!("[environment.map.equirect]\nfile = \"{file}\"\nface_size = 16"),
+        )
     };
     assert_rejected("truncated", &equirect("cut.png"), &[("cut.png", &png[..png.len() / 2])], &["cut.png"]);
     assert_rejected("text", &equirect("words.png"), &[("words.png", b"this is not an image")], &["words.png"]);

@@ -19,7 +19,8 @@ fn eval(args: &[&str], input: &str) -> (i32, Vec<Value>, String) {
     child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
     let out = child.wait_with_output().unwrap();
     let stdout = String::from_utf8(out.stdout).unwrap();
-    let lines = stdout.lines().map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("not JSON: {l}: {e}"))).collect();
+    let lines =
+        stdout.lines().map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("not JSON: {l}: {e}"))).collect();
     (out.status.code().unwrap_or(-1), lines, String::from_utf8_lossy(&out.stderr).into_owned())
 }
 
@@ -39,7 +40,10 @@ fn core_issue_example() {
         let close = |x: f64, want: f64| (x / want - 1.0).abs() < 5e-5;
         assert_eq!(o["face"], "+z");
         assert!(close(num(o, "uv", 0), 0.58451) && close(num(o, "uv", 1), -0.29225), "{o}");
-        assert!(close(num(o, "k", 0), 1.8651e-5) && close(num(o, "k", 1), -2.6207e-6) && close(num(o, "k", 2), 1.4720e-5), "{o}");
+        assert!(
+            close(num(o, "k", 0), 1.8651e-5) && close(num(o, "k", 1), -2.6207e-6) && close(num(o, "k", 2), 1.4720e-5),
+            "{o}"
+        );
         assert!(close(num(o, "axes", 0), 4.4679e-3) && close(num(o, "axes", 1), 3.6620e-3), "{o}");
         assert!(close(num(o, "major", 0), 0.89443) && close(num(o, "major", 1), -0.44721), "{o}");
         assert_eq!((o["probes"].as_u64(), o["lod"].as_f64()), (Some(2), Some(0.0)));
@@ -71,7 +75,10 @@ fn bad_lines_are_reported_and_the_rest_go_on() {
     .join("\n");
     let (code, out, _) = eval(&[], &input);
     assert_eq!(code, 1);
-    let errors: Vec<_> = out.iter().filter_map(|o| o.get("line").map(|l| (l.as_u64().unwrap(), o["error"].as_str().unwrap().to_string()))).collect();
+    let errors: Vec<_> = out
+        .iter()
+        .filter_map(|o| o.get("line").map(|l| (l.as_u64().unwrap(), o["error"].as_str().unwrap().to_string())))
+        .collect();
     let lines: Vec<u64> = errors.iter().map(|e| e.0).collect();
     assert_eq!(lines, [2, 3, 5, 6, 7, 8, 9, 10, 11, 12], "{errors:?}");
     assert!(errors[3].1.contains("not a rotation") && errors[4].1.contains("not a rotation"), "{errors:?}");
@@ -97,7 +104,16 @@ fn bad_flags_exit_2() {
 /// saturates and says so.
 #[test]
 fn any_magnitude_and_saturation() {
-    let scaled = |s: f64| format!(r#"{{"v":[100,50,-800],"n":[{},{},{}],"dn_dx":[{},0,0],"dn_dy":[0,{},0]}}"#, 0.2 * s, 0.1 * s, s, 0.001 * s, 0.001 * s);
+    let scaled = |s: f64| {
+        format!(
+            r#"{{"v":[100,50,-800],"n":[{},{},{}],"dn_dx":[{},0,0],"dn_dy":[0,{},0]}}"#,
+            0.2 * s,
+            0.1 * s,
+            s,
+            0.001 * s,
+            0.001 * s
+        )
+    };
     let input = [scaled(1.0), scaled(1e-12), scaled(1e9)].join("\n");
     for format in [Format::F64, Format::I16f16, Format::I8f24] {
         // Non-power-of-two scales round the mantissas differently: within the bounds.
@@ -106,8 +122,13 @@ fn any_magnitude_and_saturation() {
         assert_eq!(code, 0);
         for o in &out[1..] {
             for key in ["uv", "k", "axes"] {
-                let tol = match key { "uv" => b.uv_abs, "k" => b.k_rel, _ => b.axes_rel };
-                let values = |o: &Value| o[key].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect::<Vec<_>>();
+                let tol = match key {
+                    "uv" => b.uv_abs,
+                    "k" => b.k_rel,
+                    _ => b.axes_rel,
+                };
+                let values =
+                    |o: &Value| o[key].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect::<Vec<_>>();
                 let (want, got) = (values(&out[0]), values(o));
                 let scale = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
                 for (a, g) in want.iter().zip(&got) {
@@ -140,13 +161,23 @@ fn render_dump_writes_npy_maps() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let dir = out.join("sphere");
     for method in ["schilling-f64", "gpu"] {
-        for (map, descr) in [("lod", "<f4"), ("lambda1", "<f4"), ("lambda2", "<f4"), ("face", "|u1"), ("angle", "<f4"), ("probes", "<i4")] {
+        for (map, descr) in [
+            ("lod", "<f4"),
+            ("lambda1", "<f4"),
+            ("lambda2", "<f4"),
+            ("face", "|u1"),
+            ("angle", "<f4"),
+            ("probes", "<i4"),
+        ] {
             let bytes = std::fs::read(dir.join(format!("{method}-{map}.npy"))).unwrap();
             assert_eq!(&bytes[..6], b"\x93NUMPY");
             let header_len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
             let header = std::str::from_utf8(&bytes[10..10 + header_len]).unwrap();
             // The quick size: a quarter of 320 x 240.
-            assert!(header.contains(&format!("'descr': '{descr}'")) && header.contains("'shape': (60, 80)"), "{header}");
+            assert!(
+                header.contains(&format!("'descr': '{descr}'")) && header.contains("'shape': (60, 80)"),
+                "{header}"
+            );
             let item = if descr == "|u1" { 1 } else { 4 };
             assert_eq!(bytes.len(), 10 + header_len + 60 * 80 * item);
         }

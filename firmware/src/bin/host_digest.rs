@@ -12,7 +12,13 @@ fn show<S: Scalar, E: Effects>(label: &str) {
         let flags: Vec<_> = fp.flags.names().collect();
         println!(
             "{label} {i:2} face {} uv {:?} axes {:?}*2^{} probes {} lod {:?} flags {:?}",
-            fp.face.name(), fp.uv, fp.axes.mantissa, fp.axes.exp, fp.assembly.probes, fp.assembly.lod, flags
+            fp.face.name(),
+            fp.uv,
+            fp.axes.mantissa,
+            fp.axes.exp,
+            fp.assembly.probes,
+            fp.assembly.lod,
+            flags
         );
     }
 }
