@@ -41,6 +41,9 @@ pub enum Engine {
     Reference,
     /// The core in a format with an eigenvector mode.
     Core(Format, TableMode),
+    /// Every stage's values and raw bits (a fixed format, a table size): the stage vectors
+    /// of `footprint vectors` for this one fragment.
+    Trace(Format, usize),
 }
 
 /// A parsed line: the fragment and the effect set its keys call for.
@@ -128,6 +131,9 @@ pub fn evaluate(line: &ParsedLine, engine: Engine) -> FootprintF64 {
     match engine {
         Engine::Reference => reference::footprint(&line.fragment),
         Engine::Core(format, mode) => formats::evaluate(&line.fragment, line.effects, format, mode),
+        Engine::Trace(format, table) => {
+            formats::evaluate(&line.fragment, line.effects, format, TableMode::Table(table))
+        }
     }
 }
 
@@ -164,7 +170,17 @@ pub fn run(input: impl BufRead, mut output: impl Write, engine: Engine) -> std::
             }
         };
         let out = match parse_line(line) {
-            Ok(parsed) => output_json(&evaluate(&parsed, engine)),
+            Ok(parsed) => match engine {
+                Engine::Trace(format, table) => {
+                    crate::vectors::trace_fragment(&parsed.fragment, parsed.effects, format, table).unwrap_or_else(
+                        |e| {
+                            failed += 1;
+                            serde_json::json!({"line": i + 1, "error": e})
+                        },
+                    )
+                }
+                _ => output_json(&evaluate(&parsed, engine)),
+            },
             Err(e) => {
                 failed += 1;
                 serde_json::json!({"line": i + 1, "error": e})

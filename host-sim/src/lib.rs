@@ -21,6 +21,7 @@ pub mod render;
 pub mod report;
 pub mod scene;
 pub mod study;
+pub mod vectors;
 pub mod world;
 
 pub use fixed;

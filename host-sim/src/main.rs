@@ -35,6 +35,46 @@ enum Command {
         /// Use the plain f64 reference instead of the core (exact eigenvectors).
         #[arg(long, conflicts_with_all = ["format", "table"])]
         reference: bool,
+        /// Print every stage's values and raw bits instead (the stage vectors of `footprint
+        /// vectors` for each line's fragment; a fixed format and a table size).
+        #[arg(long, conflicts_with = "reference")]
+        trace: bool,
+    },
+    /// Export test vectors for the RTL unit (hdl-tests/): one $readmemh file per stage the
+    /// effect set enables plus the whole unit, and manifest.json.
+    Vectors {
+        /// The fragments of a scene's pixels (its own effect set).
+        #[arg(long, conflicts_with_all = ["random", "effects"])]
+        scene: Option<PathBuf>,
+        /// Every this many pixels of the scene.
+        #[arg(long, default_value_t = 1, requires = "scene")]
+        stride: usize,
+        /// This many random fragments, steered towards the guards, faces and table bins.
+        #[arg(long)]
+        random: Option<usize>,
+        /// Seed of the random fragments.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Effect set of random and hard fragments: full, aperture, or a comma list of
+        /// curvature, bump, rotation.
+        #[arg(long, default_value = "full", value_parser = footprint_sim::vectors::parse_effects)]
+        effects: footprint_core::EffectSet,
+        /// Add the hard cases of method.md section 3.
+        #[arg(long)]
+        hard: bool,
+        /// Fixed-point format.
+        #[arg(long, value_enum, default_value = "i16f16")]
+        format: Format,
+        /// Eigenvector table size: 10, 16, 32, 64.
+        #[arg(long, default_value_t = 10)]
+        table: usize,
+        /// Fail unless every reachable flag, face and table bin has at least this many unit
+        /// vectors.
+        #[arg(long)]
+        require_coverage: Option<usize>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Render one scene with every method and write images and a report.
     Render {
@@ -110,8 +150,14 @@ fn fail(e: String) -> ExitCode {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Eval { format, table, reference } => {
-            let engine = if reference { Engine::Reference } else { Engine::Core(format.unwrap_or(Format::F64), table) };
+        Command::Eval { format, table, reference, trace } => {
+            let format = format.unwrap_or(Format::F64);
+            let engine = match (reference, trace, table) {
+                (true, _, _) => Engine::Reference,
+                (_, true, TableMode::Table(t)) => Engine::Trace(format, t),
+                (_, true, TableMode::Exact) => return fail("--trace follows the RTL: a table size, not exact".into()),
+                _ => Engine::Core(format, table),
+            };
             let stdin = std::io::stdin().lock();
             let stdout = std::io::stdout().lock();
             match eval::run(stdin, stdout, engine) {
@@ -152,6 +198,23 @@ fn main() -> ExitCode {
             }
             None => fail(format!("unknown effect set {effects:?}")),
         },
+        Command::Vectors { scene, stride, random, seed, effects, hard, format, table, require_coverage, out } => {
+            use footprint_sim::vectors::{self, Options, Source};
+            let source = match (scene, random) {
+                (Some(path), _) => Source::Scene { path, stride },
+                (None, Some(count)) => Source::Random { count, seed },
+                (None, None) if hard => Source::HardOnly,
+                (None, None) => return fail("vectors: give --scene, --random N or --hard".into()),
+            };
+            let opts = Options { source, hard, format, table, effects, out, require_coverage };
+            match vectors::run(&opts) {
+                Ok(summary) => {
+                    println!("{summary}");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(e),
+            }
+        }
         Command::Demo { out, quick, dump } => {
             let command = std::env::args().collect::<Vec<_>>().join(" ");
             let opts =

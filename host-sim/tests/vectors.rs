@@ -1,0 +1,274 @@
+//! `footprint vectors` and `eval --trace`: the files follow hdl-tests/INTERFACE.md (fields
+//! listed here by hand from that document), hand-computed values, the effect set decides
+//! the stages, bad flags are errors that write nothing.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("vectors").join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs `footprint vectors ARGS --out DIR`; returns the exit code, stderr and DIR.
+fn vectors(name: &str, args: &[&str]) -> (i32, String, PathBuf) {
+    let out = scratch(name).join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_footprint"))
+        .arg("vectors")
+        .args(args)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    (o.status.code().unwrap_or(-1), String::from_utf8_lossy(&o.stderr).into_owned(), out)
+}
+
+fn manifest(out: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap()
+}
+
+fn block(name: &str, n: usize) -> Vec<String> {
+    let mut v: Vec<String> =
+        if n == 1 { vec![format!("{name}.m")] } else { (0..n).map(|i| format!("{name}.m{i}")).collect() };
+    v.push(format!("{name}.e"));
+    v
+}
+
+fn words(names: &[&str]) -> Vec<String> {
+    names.iter().map(|s| s.to_string()).collect()
+}
+
+/// The field list of each stage, written from hdl-tests/INTERFACE.md.
+fn interface(stage: &str) -> Vec<String> {
+    let rotation: Vec<String> = (0..3).flat_map(|r| (0..3).map(move |c| format!("a{r}{c}"))).collect();
+    let parts: Vec<Vec<String>> = match stage {
+        "renormalise" => vec![block("x", 3), block("y", 3)],
+        "frame" => vec![block("n", 3), block("h", 3), block("e1", 3), block("e2", 3), block("n_len", 1)],
+        "normal" => {
+            vec![block("n", 3), block("e1", 3), block("e2", 3), block("n_len", 1), block("b", 2), block("n_mod", 3)]
+        }
+        "reflect" => vec![block("v", 3), block("n", 3), block("ray", 3), block("n_dot_n", 1), block("v_dot_n", 1)],
+        "derivative" => vec![
+            block("v", 3),
+            block("dv", 3),
+            block("n", 3),
+            block("dn", 3),
+            block("n_dot_n", 1),
+            block("v_dot_n", 1),
+            block("dr", 3),
+        ],
+        "bump_derivative" => vec![block("v", 3), block("n", 3), block("w", 3), block("v_dot_n", 1), block("dr", 3)],
+        "rotate" => vec![rotation, block("x", 3), block("y", 3)],
+        "face" => vec![block("ray", 3), words(&["face", "u", "v"]), block("inv_major", 1)],
+        "project" => vec![words(&["face", "u", "v"]), block("inv_major", 1), block("x", 3), block("y", 2)],
+        "factor" => vec![
+            block("d0", 2),
+            block("d1", 2),
+            block("rho", 1),
+            block("me0", 2),
+            block("me1", 2),
+            block("n_len", 1),
+            block("rough", 3),
+            block("f", 8),
+        ],
+        "covariance" => vec![block("f", 8), block("k", 3)],
+        "determinant" => vec![block("f", 8), block("det", 1)],
+        "eigen" => vec![
+            block("k", 3),
+            block("det", 1),
+            block("l1sq", 1),
+            block("l2sq", 1),
+            words(&["major0", "major1"]),
+            block("axes", 2),
+        ],
+        "assembly" => {
+            vec![block("axes", 2), words(&["major0", "major1", "fs", "ma", "probes_log2", "lod", "step0", "step1"])]
+        }
+        "unit" => {
+            let mut inputs: Vec<Vec<String>> =
+                ["v", "dv_dx", "dv_dy", "n", "dn_dx", "dn_dy", "h"].iter().map(|n| block(n, 3)).collect();
+            inputs.extend([block("b", 2), block("rough", 3), rotation, words(&["face_size_log2", "max_aniso_log2"])]);
+            inputs.extend([block("rho", 1), words(&["face", "u", "v"]), block("k", 3), block("axes", 2)]);
+            inputs.push(words(&["major0", "major1", "probes_log2", "lod", "step0", "step1"]));
+            inputs
+        }
+        other => panic!("stage {other} is not in INTERFACE.md"),
+    };
+    let mut fields: Vec<String> = parts.concat();
+    fields.push("flags".into());
+    fields
+}
+
+#[test]
+fn files_follow_the_interface() {
+    let (code, err, out) = vectors("interface", &["--random", "300", "--seed", "3", "--hard"]);
+    assert_eq!(code, 0, "{err}");
+    let m = manifest(&out);
+    assert_eq!(m["word_bits"], 32);
+    assert_eq!(m["frac_bits"], 16);
+    let files = m["files"].as_array().unwrap();
+    let stages: Vec<&str> = files.iter().map(|f| f["stage"].as_str().unwrap()).collect();
+    let mut all = vec![
+        "assembly",
+        "bump_derivative",
+        "covariance",
+        "derivative",
+        "determinant",
+        "eigen",
+        "face",
+        "factor",
+        "frame",
+        "normal",
+        "project",
+        "reflect",
+        "renormalise",
+        "rotate",
+        "unit",
+    ];
+    all.sort();
+    assert_eq!(stages, all, "the full effect set has every stage");
+    for f in files {
+        let stage = f["stage"].as_str().unwrap();
+        let names: Vec<&str> = f["fields"].as_array().unwrap().iter().map(|x| x["name"].as_str().unwrap()).collect();
+        assert_eq!(names, interface(stage), "{stage}");
+        let widths: Vec<usize> =
+            f["fields"].as_array().unwrap().iter().map(|x| x["width"].as_u64().unwrap() as usize).collect();
+        let text = std::fs::read_to_string(out.join(f["file"].as_str().unwrap())).unwrap();
+        assert!(text.ends_with('\n'), "{stage}: a trailing newline (Verilator drops a last word without one)");
+        let lines: Vec<&str> = text.lines().filter(|l| !l.starts_with("//")).collect();
+        assert_eq!(lines.len() as u64, f["vectors"].as_u64().unwrap(), "{stage}");
+        for line in &lines {
+            let w: Vec<&str> = line.split(' ').collect();
+            assert_eq!(w.len(), widths.len(), "{stage}: {line}");
+            for (word, width) in w.iter().zip(&widths) {
+                assert_eq!(word.len(), width.div_ceil(4), "{stage}: {line}");
+                assert!(word.chars().all(|c| c.is_ascii_hexdigit() && !c.is_ascii_uppercase()), "{stage}: {line}");
+            }
+        }
+    }
+    // Each reflect vector gives one unit vector's worth of derivatives: 2 per fragment.
+    let count = |s: &str| files.iter().find(|f| f["stage"] == s).unwrap()["vectors"].as_u64().unwrap();
+    assert_eq!(count("derivative"), 2 * count("reflect") - 2 * degenerate_reflections(&out));
+    assert_eq!(count("project"), 4 * count("face"));
+    assert_eq!(count("rotate"), 5 * count("face"));
+}
+
+/// Reflect vectors whose ray is zero (flag bit 1): no derivative follows them.
+fn degenerate_reflections(out: &Path) -> u64 {
+    let text = std::fs::read_to_string(out.join("reflect.hex")).unwrap();
+    text.lines()
+        .filter(|l| !l.starts_with("//"))
+        .filter(|l| u32::from_str_radix(l.rsplit(' ').next().unwrap(), 16).unwrap() & 2 != 0)
+        .count() as u64
+}
+
+#[test]
+fn the_effect_set_decides_the_stages() {
+    let (code, err, out) = vectors("aperture", &["--random", "50", "--effects", "aperture"]);
+    assert_eq!(code, 0, "{err}");
+    let m = manifest(&out);
+    let stages: Vec<&str> = m["files"].as_array().unwrap().iter().map(|f| f["stage"].as_str().unwrap()).collect();
+    let want = ["assembly", "covariance", "derivative", "determinant", "eigen", "face", "factor", "project", "reflect"];
+    let mut want: Vec<&str> = want.iter().copied().chain(["renormalise", "unit"]).collect();
+    want.sort();
+    assert_eq!(stages, want);
+    assert_eq!(m["effects"], serde_json::json!(["aperture"]));
+    // A scene brings its own set: the flat mirror is aperture only, the water has bump.
+    let (code, err, out) = vectors("scene", &["--scene", "scenes/water.toml", "--stride", "97"]);
+    assert_eq!(code, 0, "{err}");
+    let m = manifest(&out);
+    assert_eq!(m["effects"], serde_json::json!(["aperture", "bump"]));
+    assert!(m["source"]["scene"].as_str().unwrap().ends_with("water.toml"));
+    assert!(m["fragments"].as_u64().unwrap() > 10);
+}
+
+#[test]
+fn coverage_is_counted_and_required() {
+    let (code, err, out) =
+        vectors("coverage", &["--random", "2000", "--seed", "7", "--hard", "--require-coverage", "10"]);
+    assert_eq!(code, 0, "{err}");
+    let unit = manifest(&out)["files"].as_array().unwrap().iter().find(|f| f["stage"] == "unit").unwrap().clone();
+    for flag in ["saturated", "degenerate", "backfacing", "frame_fallback", "face_tie", "isotropic"] {
+        assert!(unit["flags"][flag].as_u64().unwrap() >= 10, "{flag}");
+    }
+    assert_eq!(unit["table_bins"].as_array().unwrap().len(), 10);
+    // Asking for more than the vectors hold fails, names the gaps and writes nothing.
+    let (code, err, out) = vectors("too-little", &["--random", "100", "--require-coverage", "50"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("coverage below 50") && err.contains("face_tie"), "{err}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn same_seed_same_vectors() {
+    let (_, _, a) = vectors("seed-a", &["--random", "100", "--seed", "5"]);
+    let (_, _, b) = vectors("seed-b", &["--random", "100", "--seed", "5"]);
+    let (_, _, c) = vectors("seed-c", &["--random", "100", "--seed", "6"]);
+    let read = |d: &Path| std::fs::read_to_string(d.join("unit.hex")).unwrap();
+    assert_eq!(read(&a), read(&b));
+    assert_ne!(read(&a), read(&c));
+}
+
+#[test]
+fn bad_flags_are_errors_and_write_nothing() {
+    for (name, args, code, want) in [
+        ("float", &["--random", "5", "--format", "f32"][..], 1, "fixed-point"),
+        ("table", &["--random", "5", "--table", "12"][..], 1, "10, 16, 32 and 64"),
+        ("source", &[][..], 1, "--scene, --random N or --hard"),
+        ("effects", &["--random", "5", "--effects", "glitter"][..], 2, "unknown effect"),
+        ("both", &["--random", "5", "--scene", "scenes/water.toml"][..], 2, "cannot be used with"),
+        ("scene", &["--scene", "no/such.toml"][..], 1, "no/such.toml"),
+    ] {
+        let (c, err, out) = vectors(name, args);
+        assert_eq!(c, code, "{name}: {err}");
+        assert!(err.contains(want), "{name}: {err}");
+        assert!(!out.exists(), "{name}: wrote {}", out.display());
+    }
+}
+
+/// `eval --trace` on v = (0, 0, -1), n = (0, 0, 1) in I16F16, by hand: n renormalises to
+/// 0.5 * 2^1 (raw 0x8000, exponent 1), v to -0.5 * 2^1; n.n = 0.25 * 2^2 = 0.5 * 2^1;
+/// v.n = -0.5 * 2^1; v_r = v (n.n) - 2 n (v.n) = (0, 0, 1) = 0.5 * 2^1.
+#[test]
+fn trace_prints_hand_checked_stage_values() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_footprint"))
+        .args(["eval", "--trace", "--format", "i16f16"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::Write;
+    child.stdin.take().unwrap().write_all(b"{\"v\":[0,0,-1],\"n\":[0,0,1]}\n").unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success());
+    let t: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let r = &t["stages"]["reflect"][0];
+    let hex = |k: &str| r[k]["hex"].as_str().unwrap().to_string();
+    assert_eq!(hex("n.m2"), "00008000");
+    assert_eq!(hex("n.e"), "00000001");
+    assert_eq!(hex("v.m2"), "ffff8000");
+    assert_eq!(hex("n_dot_n.m"), "00008000");
+    assert_eq!(hex("n_dot_n.e"), "00000001");
+    assert_eq!(hex("v_dot_n.m"), "ffff8000");
+    assert_eq!(hex("ray.m2"), "00008000");
+    assert_eq!(hex("ray.e"), "00000001");
+    assert_eq!(r["ray.m2"]["value"], 1.0);
+    assert_eq!(r["flags"]["value"], serde_json::json!([]));
+    // The head-on view of a flat mirror is isotropic.
+    assert_eq!(t["stages"]["eigen"][0]["flags"]["value"], serde_json::json!(["isotropic"]));
+    // A float format has no raw bits to trace.
+    let o = Command::new(env!("CARGO_BIN_EXE_footprint"))
+        .args(["eval", "--trace", "--format", "f32"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut o = o;
+    o.stdin.take().unwrap().write_all(b"{\"v\":[0,0,-1],\"n\":[0,0,1]}\n").unwrap();
+    let o = o.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("fixed-point"));
+}
