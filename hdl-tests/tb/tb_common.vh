@@ -6,7 +6,12 @@
 //   parameter WB, NVEC (vector count, from the manifest: never an X sentinel), VECTORS (path)
 //   localparam NF (fields per vector)
 // and then, per vector i: drives its inputs from w(k) / e(k), waits #1, calls
-// check("name", k, actual) for every output field, and next_vector.
+// check("name", k, actual) for every output field, and next_vector; at the end report.
+// STANDALONE = 0 runs the testbench inside a suite (hdl-tests/run): report then raises done
+// instead of ending the simulation.
+
+parameter STANDALONE = 1;
+reg done = 0;
 
 reg [63:0] mem [0:NVEC*NF-1];
 integer i;
@@ -63,8 +68,9 @@ endtask
 
 task report;
     begin
-        $display("%0d passed, %0d failed", passed, failed);
+        $display("%0s: %0d passed, %0d failed", VECTORS, passed, failed);
         if (failed != 0 || passed != NVEC) $fatal(1, "%0s: %0d of %0d vectors failed", VECTORS, failed, NVEC);
-        $finish;
+        done = 1;
+        if (STANDALONE) $finish;
     end
 endtask

@@ -30,6 +30,9 @@ const FLAG_BITS: u32 = 9;
 /// The flags no input can raise (method.md 2b: `div_guard` covers divisors other guards
 /// already exclude), left out of the coverage requirement.
 const UNREACHABLE: &[&str] = &["div_guard"];
+/// Clocks from a fragment's inputs to its footprint in the RTL unit (`hdl-tests/rtl/fp_unit.v`:
+/// one combinational datapath, registered outputs); its testbench reads it from the manifest.
+const UNIT_LATENCY: u32 = 1;
 
 /// A fixed format as raw words.
 pub trait RawWord: HostScalar {
@@ -786,6 +789,7 @@ fn write(ex: &Export, opts: &Options, effects: EffectSet, origin: &Value) -> Res
         "fragments": ex.fragments,
         "unrepresentable": ex.unrepresentable,
         "unreachable_flags": UNREACHABLE,
+        "unit_latency_cycles": UNIT_LATENCY,
         "files": files,
     });
     let text = serde_json::to_string_pretty(&manifest).map_err(|e| e.to_string())? + "\n";
