@@ -99,6 +99,21 @@ module bfp_dot #(parameter N = 3, WB = 32, F = 16) (
     end
 endmodule
 
+// math::real(math::dot(a, b)): the dot product rounded once into a real.
+module bfp_real_dot #(parameter N = 3, WB = 32, F = 16) (
+    input  [N*WB-1:0] a_m,
+    input  [31:0]     a_e,
+    input  [N*WB-1:0] b_m,
+    input  [31:0]     b_e,
+    output [WB-1:0]   m,
+    output [31:0]     e
+);
+    wire [2*WB+3:0] wide;
+    wire [31:0] exp;
+    bfp_dot #(.N(N), .WB(WB), .F(F)) dot (.a_m(a_m), .a_e(a_e), .b_m(b_m), .b_e(b_e), .wide(wide), .exp(exp));
+    bfp_normalise #(.N(1), .WB(WB), .F(F)) real_value (.wide(wide), .exps(exp), .m(m), .e(e));
+endmodule
+
 // math::div: a / b. The numerator is shifted into [1/4, 1/2) (exact, or floor when larger),
 // divided by the mantissa b_m truncating toward zero (Scalar::div, saturating) and the
 // quotient normalised. a = 0 gives 0 (div_guard if b_m = 0 too); b_m = 0 otherwise gives

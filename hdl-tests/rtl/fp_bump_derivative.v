@@ -16,13 +16,10 @@ module fp_bump_derivative #(parameter WB = 32, F = 16) (
 );
     localparam W = 2 * WB + 4;
     `include "bfp_functions.vh"
-    wire [W-1:0] nw_w, vw_w;
-    wire [31:0] nw_we, vw_we, nw_e, vw_e;
+    wire [31:0] nw_e, vw_e;
     wire [WB-1:0] nw_m, vw_m;
-    bfp_dot #(.N(3), .WB(WB), .F(F)) dot_nw (.a_m(n_m), .a_e(n_e), .b_m(w_m), .b_e(w_e), .wide(nw_w), .exp(nw_we));
-    bfp_normalise #(.N(1), .WB(WB), .F(F)) real_nw (.wide(nw_w), .exps(nw_we), .m(nw_m), .e(nw_e));
-    bfp_dot #(.N(3), .WB(WB), .F(F)) dot_vw (.a_m(v_m), .a_e(v_e), .b_m(w_m), .b_e(w_e), .wide(vw_w), .exp(vw_we));
-    bfp_normalise #(.N(1), .WB(WB), .F(F)) real_vw (.wide(vw_w), .exps(vw_we), .m(vw_m), .e(vw_e));
+    bfp_real_dot #(.N(3), .WB(WB), .F(F)) real_nw (.a_m(n_m), .a_e(n_e), .b_m(w_m), .b_e(w_e), .m(nw_m), .e(nw_e));
+    bfp_real_dot #(.N(3), .WB(WB), .F(F)) real_vw (.a_m(v_m), .a_e(v_e), .b_m(w_m), .b_e(w_e), .m(vw_m), .e(vw_e));
 
     wire [3*W-1:0] terms;
     wire [3*32-1:0] term_e;

@@ -21,24 +21,19 @@ module fp_derivative #(parameter WB = 32, F = 16, CURVATURE = 0) (
 );
     localparam W = 2 * WB + 4;
     `include "bfp_functions.vh"
-    wire [W-1:0] ndv_w;
-    wire [31:0] ndv_we, ndv_e;
+    wire [31:0] ndv_e;
     wire [WB-1:0] ndv_m;
-    bfp_dot #(.N(3), .WB(WB), .F(F)) dot_ndv (.a_m(n_m), .a_e(n_e), .b_m(dv_m), .b_e(dv_e), .wide(ndv_w), .exp(ndv_we));
-    bfp_normalise #(.N(1), .WB(WB), .F(F)) real_ndv (.wide(ndv_w), .exps(ndv_we), .m(ndv_m), .e(ndv_e));
+    bfp_real_dot #(.N(3), .WB(WB), .F(F)) real_ndv (.a_m(n_m), .a_e(n_e), .b_m(dv_m), .b_e(dv_e), .m(ndv_m), .e(ndv_e));
 
     wire [3*W-1:0] terms;
     wire [3*32-1:0] term_e;
     genvar k;
     generate
         if (CURVATURE != 0) begin : curved
-            wire [W-1:0] ndn_w, vdn_w;
-            wire [31:0] ndn_we, vdn_we, ndn_e, vdn_e;
+            wire [31:0] ndn_e, vdn_e;
             wire [WB-1:0] ndn_m, vdn_m;
-            bfp_dot #(.N(3), .WB(WB), .F(F)) dot_ndn (.a_m(n_m), .a_e(n_e), .b_m(dn_m), .b_e(dn_e), .wide(ndn_w), .exp(ndn_we));
-            bfp_normalise #(.N(1), .WB(WB), .F(F)) real_ndn (.wide(ndn_w), .exps(ndn_we), .m(ndn_m), .e(ndn_e));
-            bfp_dot #(.N(3), .WB(WB), .F(F)) dot_vdn (.a_m(v_m), .a_e(v_e), .b_m(dn_m), .b_e(dn_e), .wide(vdn_w), .exp(vdn_we));
-            bfp_normalise #(.N(1), .WB(WB), .F(F)) real_vdn (.wide(vdn_w), .exps(vdn_we), .m(vdn_m), .e(vdn_e));
+            bfp_real_dot #(.N(3), .WB(WB), .F(F)) real_ndn (.a_m(n_m), .a_e(n_e), .b_m(dn_m), .b_e(dn_e), .m(ndn_m), .e(ndn_e));
+            bfp_real_dot #(.N(3), .WB(WB), .F(F)) real_vdn (.a_m(v_m), .a_e(v_e), .b_m(dn_m), .b_e(dn_e), .m(vdn_m), .e(vdn_e));
             for (k = 0; k < 3; k = k + 1) begin : component
                 bfp_sum #(.N(5), .WB(WB), .F(F)) sum (
                     .wide({wide_neg(product(n_m[k*WB +: WB], vdn_m)),

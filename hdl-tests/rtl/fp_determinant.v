@@ -28,10 +28,7 @@ module fp_determinant #(parameter WB = 32, F = 16) (
     endgenerate
     wire [6*WB-1:0] mn_m;
     wire [31:0]     mn_e;
-    wire [W-1:0]    sq_w;
-    wire [31:0]     sq_e;
     bfp_normalise #(.N(6), .WB(WB), .F(F)) minors_norm (.wide(minor), .exps(minor_e), .m(mn_m), .e(mn_e));
-    bfp_dot #(.N(6), .WB(WB), .F(F)) squares (.a_m(mn_m), .a_e(mn_e), .b_m(mn_m), .b_e(mn_e), .wide(sq_w), .exp(sq_e));
-    bfp_normalise #(.N(1), .WB(WB), .F(F)) det (.wide(sq_w), .exps(sq_e), .m(det_m), .e(det_e));
+    bfp_real_dot #(.N(6), .WB(WB), .F(F)) det (.a_m(mn_m), .a_e(mn_e), .b_m(mn_m), .b_e(mn_e), .m(det_m), .e(det_e));
     assign flags = 9'b0;
 endmodule

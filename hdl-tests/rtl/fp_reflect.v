@@ -16,12 +16,8 @@ module fp_reflect #(parameter WB = 32, F = 16) (
 );
     localparam W = 2 * WB + 4;
     `include "bfp_functions.vh"
-    wire [W-1:0] nn_w, vn_w;
-    wire [31:0] nn_e, vn_e;
-    bfp_dot #(.N(3), .WB(WB), .F(F)) dot_nn (.a_m(n_m), .a_e(n_e), .b_m(n_m), .b_e(n_e), .wide(nn_w), .exp(nn_e));
-    bfp_normalise #(.N(1), .WB(WB), .F(F)) real_nn (.wide(nn_w), .exps(nn_e), .m(n_dot_n_m), .e(n_dot_n_e));
-    bfp_dot #(.N(3), .WB(WB), .F(F)) dot_vn (.a_m(v_m), .a_e(v_e), .b_m(n_m), .b_e(n_e), .wide(vn_w), .exp(vn_e));
-    bfp_normalise #(.N(1), .WB(WB), .F(F)) real_vn (.wide(vn_w), .exps(vn_e), .m(v_dot_n_m), .e(v_dot_n_e));
+    bfp_real_dot #(.N(3), .WB(WB), .F(F)) real_nn (.a_m(n_m), .a_e(n_e), .b_m(n_m), .b_e(n_e), .m(n_dot_n_m), .e(n_dot_n_e));
+    bfp_real_dot #(.N(3), .WB(WB), .F(F)) real_vn (.a_m(v_m), .a_e(v_e), .b_m(n_m), .b_e(n_e), .m(v_dot_n_m), .e(v_dot_n_e));
 
     wire [3*W-1:0] terms;
     wire [3*32-1:0] term_e;

@@ -373,11 +373,11 @@ pub fn run(opts: &Options) -> Result<String, String> {
     }
     let (fragments, effects, origin) = fragments(opts)?;
     let export = match opts.format {
-        Format::I16f16 => export_in::<fixed::types::I16F16>(&fragments, effects, opts.table)?,
-        Format::I8f24 => export_in::<fixed::types::I8F24>(&fragments, effects, opts.table)?,
-        Format::I32f32 => export_in::<fixed::types::I32F32>(&fragments, effects, opts.table)?,
-        Format::I4f12 => export_in::<fixed::types::I4F12>(&fragments, effects, opts.table)?,
-        Format::I1f15 => export_in::<fixed::types::I1F15>(&fragments, effects, opts.table)?,
+        Format::I16f16 => export_in::<fixed::types::I16F16>(&fragments, effects, opts.table, opts.format)?,
+        Format::I8f24 => export_in::<fixed::types::I8F24>(&fragments, effects, opts.table, opts.format)?,
+        Format::I32f32 => export_in::<fixed::types::I32F32>(&fragments, effects, opts.table, opts.format)?,
+        Format::I4f12 => export_in::<fixed::types::I4F12>(&fragments, effects, opts.table, opts.format)?,
+        Format::I1f15 => export_in::<fixed::types::I1F15>(&fragments, effects, opts.table, opts.format)?,
         f => return Err(format!("--format {}: vectors need a fixed-point format", f.name())),
     };
     let coverage = coverage_gaps(&export, opts.require_coverage);
@@ -434,21 +434,29 @@ fn fragments(opts: &Options) -> Result<(Vec<FragmentF64>, EffectSet, Value), Str
     Ok((out.into_iter().map(|f| completed(f, effects)).collect(), effects, origin))
 }
 
-fn export_in<S: RawWord>(frags: &[FragmentF64], effects: EffectSet, table: usize) -> Result<Export, String> {
+fn export_in<S: RawWord>(
+    frags: &[FragmentF64],
+    effects: EffectSet,
+    table: usize,
+    format: Format,
+) -> Result<Export, String> {
     footprint_core::with_effects!(effects, E => match table {
-        16 => export_with::<S, E, 16>(frags),
-        32 => export_with::<S, E, 32>(frags),
-        64 => export_with::<S, E, 64>(frags),
-        _ => export_with::<S, E, 10>(frags),
+        16 => export_with::<S, E, 16>(frags, format),
+        32 => export_with::<S, E, 32>(frags, format),
+        64 => export_with::<S, E, 64>(frags, format),
+        _ => export_with::<S, E, 10>(frags, format),
     })
 }
 
-fn export_with<S: RawWord, E: Effects, const T: usize>(frags: &[FragmentF64]) -> Result<Export, String> {
+fn export_with<S: RawWord, E: Effects, const T: usize>(
+    frags: &[FragmentF64],
+    format: Format,
+) -> Result<Export, String> {
     let mut export = Export::new(T);
     for (i, f) in frags.iter().enumerate() {
         let (frag, conversion) = convert::fragment::<S>(f);
         if conversion.contains(Flags::SATURATED) {
-            export.unrepresentable.push(format!("fragment {i}: an input saturates in {}", S::NAME));
+            export.unrepresentable.push(format!("fragment {i}: an input saturates in {}", format.name()));
             continue;
         }
         fragment_vectors::<S, E, T>(&frag, &mut export).map_err(|e| format!("fragment {i}: {e}"))?;
@@ -802,11 +810,11 @@ fn write(ex: &Export, opts: &Options, effects: EffectSet, origin: &Value) -> Res
 pub fn trace_fragment(f: &FragmentF64, effects: EffectSet, format: Format, table: usize) -> Result<Value, String> {
     let frags = [completed(*f, effects)];
     let (ex, frac) = match format {
-        Format::I16f16 => (export_in::<fixed::types::I16F16>(&frags, effects, table)?, 16),
-        Format::I8f24 => (export_in::<fixed::types::I8F24>(&frags, effects, table)?, 24),
-        Format::I32f32 => (export_in::<fixed::types::I32F32>(&frags, effects, table)?, 32),
-        Format::I4f12 => (export_in::<fixed::types::I4F12>(&frags, effects, table)?, 12),
-        Format::I1f15 => (export_in::<fixed::types::I1F15>(&frags, effects, table)?, 15),
+        Format::I16f16 => (export_in::<fixed::types::I16F16>(&frags, effects, table, format)?, 16),
+        Format::I8f24 => (export_in::<fixed::types::I8F24>(&frags, effects, table, format)?, 24),
+        Format::I32f32 => (export_in::<fixed::types::I32F32>(&frags, effects, table, format)?, 32),
+        Format::I4f12 => (export_in::<fixed::types::I4F12>(&frags, effects, table, format)?, 12),
+        Format::I1f15 => (export_in::<fixed::types::I1F15>(&frags, effects, table, format)?, 15),
         f => return Err(format!("--trace needs a fixed-point format, not {}", f.name())),
     };
     if let Some(e) = ex.unrepresentable.first() {

@@ -203,6 +203,20 @@ fn coverage_is_counted_and_required() {
 }
 
 #[test]
+fn unrepresentable_fragments_are_reported_not_wrapped() {
+    // I1F15 has no 1.0: an identity or permutation rotation (the steered edge cases) saturates.
+    let (code, err, out) = vectors("i1f15", &["--random", "40", "--format", "i1f15"]);
+    assert_eq!(code, 0, "{err}");
+    let m = manifest(&out);
+    let skipped = m["unrepresentable"].as_array().unwrap();
+    assert!(!skipped.is_empty());
+    assert!(skipped[0].as_str().unwrap().contains("saturates in i1f15"), "{skipped:?}");
+    assert_eq!(m["fragments"].as_u64().unwrap() + skipped.len() as u64, 40);
+    let unit = m["files"].as_array().unwrap().iter().find(|f| f["stage"] == "unit").unwrap();
+    assert_eq!(unit["vectors"], m["fragments"]);
+}
+
+#[test]
 fn same_seed_same_vectors() {
     let (_, _, a) = vectors("seed-a", &["--random", "100", "--seed", "5"]);
     let (_, _, b) = vectors("seed-b", &["--random", "100", "--seed", "5"]);
