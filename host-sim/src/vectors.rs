@@ -136,6 +136,15 @@ impl Vector {
         self.push(name.to_string(), input, Kind::Plain, S::WORD_BITS, x.raw() as i128);
         self
     }
+    /// The plain rotation A, row-major (`a00` .. `a22`), as inputs.
+    fn rotation<S: RawWord>(&mut self, a: &[[S; 3]; 3]) -> &mut Self {
+        for (r, row) in a.iter().enumerate() {
+            for (c, x) in row.iter().enumerate() {
+                self.plain(&format!("a{r}{c}"), true, *x);
+            }
+        }
+        self
+    }
     fn count(&mut self, name: &str, input: bool, width: u32, x: u32) -> &mut Self {
         self.push(name.to_string(), input, Kind::Count, width, x as i128);
         self
@@ -372,19 +381,13 @@ pub fn run(opts: &Options) -> Result<String, String> {
         return Err(format!("--table {}: the RTL tables are 10, 16, 32 and 64", opts.table));
     }
     let (fragments, effects, origin) = fragments(opts)?;
-    let export = match opts.format {
-        Format::I16f16 => export_in::<fixed::types::I16F16>(&fragments, effects, opts.table, opts.format)?,
-        Format::I8f24 => export_in::<fixed::types::I8F24>(&fragments, effects, opts.table, opts.format)?,
-        Format::I32f32 => export_in::<fixed::types::I32F32>(&fragments, effects, opts.table, opts.format)?,
-        Format::I4f12 => export_in::<fixed::types::I4F12>(&fragments, effects, opts.table, opts.format)?,
-        Format::I1f15 => export_in::<fixed::types::I1F15>(&fragments, effects, opts.table, opts.format)?,
-        f => return Err(format!("--format {}: vectors need a fixed-point format", f.name())),
-    };
-    let coverage = coverage_gaps(&export, opts.require_coverage);
+    let exported = export_format(&fragments, effects, opts.table, opts.format)?;
+    let export = &exported.export;
+    let coverage = coverage_gaps(export, opts.require_coverage);
     if !coverage.is_empty() {
         return Err(format!("coverage below {}: {}", opts.require_coverage.unwrap_or(0), coverage.join(", ")));
     }
-    write(&export, opts, effects, &origin)?;
+    write(&exported, opts, effects, &origin)?;
     let vectors: usize = export.stages.values().map(|s| s.count).sum();
     Ok(format!(
         "{} fragments, {} vectors in {} files, {} unrepresentable, into {}",
@@ -432,6 +435,41 @@ fn fragments(opts: &Options) -> Result<(Vec<FragmentF64>, EffectSet, Value), Str
         v => v,
     };
     Ok((out.into_iter().map(|f| completed(f, effects)).collect(), effects, origin))
+}
+
+/// An export in a fixed format, with what the manifest says of the format.
+struct Exported {
+    export: Export,
+    word_bits: u32,
+    frac: u32,
+    /// The eigenvector table's constants (see [`table_constants`]).
+    constants: Value,
+}
+
+/// The one dispatch from the run-time format to its type: vectors are raw bits, so fixed
+/// formats only.
+fn export_format(frags: &[FragmentF64], effects: EffectSet, table: usize, format: Format) -> Result<Exported, String> {
+    fn export<S: RawWord>(
+        frags: &[FragmentF64],
+        effects: EffectSet,
+        table: usize,
+        format: Format,
+    ) -> Result<Exported, String> {
+        Ok(Exported {
+            export: export_in::<S>(frags, effects, table, format)?,
+            word_bits: S::WORD_BITS,
+            frac: S::FRAC,
+            constants: table_constants_in::<S>(table),
+        })
+    }
+    match format {
+        Format::I16f16 => export::<fixed::types::I16F16>(frags, effects, table, format),
+        Format::I8f24 => export::<fixed::types::I8F24>(frags, effects, table, format),
+        Format::I32f32 => export::<fixed::types::I32F32>(frags, effects, table, format),
+        Format::I4f12 => export::<fixed::types::I4F12>(frags, effects, table, format),
+        Format::I1f15 => export::<fixed::types::I1F15>(frags, effects, table, format),
+        f => Err(format!("format {}: vectors and traces need a fixed-point format (raw bits)", f.name())),
+    }
 }
 
 fn export_in<S: RawWord>(
@@ -496,12 +534,7 @@ fn fragment_vectors<S: RawWord, E: Effects, const T: usize>(raw: &Fragment<S>, e
     for (name, b) in [("dn_dx", &raw.dn_dx), ("dn_dy", &raw.dn_dy), ("h", &raw.h)] {
         u.block(name, true, b);
     }
-    u.block("b", true, &raw.b).block("rough", true, &raw.rough);
-    for (r, row) in raw.rotation.iter().enumerate() {
-        for (c, a) in row.iter().enumerate() {
-            u.plain(&format!("a{r}{c}"), true, *a);
-        }
-    }
+    u.block("b", true, &raw.b).block("rough", true, &raw.rough).rotation(&raw.rotation);
     u.count("face_size_log2", true, 32, raw.face_size_log2).count("max_aniso_log2", true, 32, raw.max_aniso_log2);
     u.block("rho", true, &raw.pixel_radius);
     u.face("face", false, fp.face).plain("u", false, fp.uv[0]).plain("v", false, fp.uv[1]);
@@ -589,12 +622,8 @@ fn fragment_vectors<S: RawWord, E: Effects, const T: usize>(raw: &Fragment<S>, e
             let mut fl = Flags::NONE;
             let y = reflect::rotate(&f.rotation, x, &mut fl);
             let mut v = Vector::default();
-            for (r, row) in f.rotation.iter().enumerate() {
-                for (c, a) in row.iter().enumerate() {
-                    v.plain(&format!("a{r}{c}"), true, *a);
-                }
-            }
-            let result = ex.add("rotate", v.block("x", true, x).block("y", false, &y).flags(fl), None);
+            v.rotation(&f.rotation).block("x", true, x).block("y", false, &y).flags(fl);
+            let result = ex.add("rotate", &v, None);
             *x = y;
             result
         };
@@ -741,16 +770,10 @@ fn table_constants_in<S: RawWord>(t: usize) -> Value {
     }
 }
 
-fn write(ex: &Export, opts: &Options, effects: EffectSet, origin: &Value) -> Result<(), String> {
+fn write(exported: &Exported, opts: &Options, effects: EffectSet, origin: &Value) -> Result<(), String> {
+    let Exported { export: ex, word_bits, frac, constants } = exported;
     let out = &opts.out;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let (word_bits, frac, constants) = match opts.format {
-        Format::I16f16 => (32, 16, table_constants_in::<fixed::types::I16F16>(opts.table)),
-        Format::I8f24 => (32, 24, table_constants_in::<fixed::types::I8F24>(opts.table)),
-        Format::I32f32 => (64, 32, table_constants_in::<fixed::types::I32F32>(opts.table)),
-        Format::I4f12 => (16, 12, table_constants_in::<fixed::types::I4F12>(opts.table)),
-        _ => (16, 15, table_constants_in::<fixed::types::I1F15>(opts.table)),
-    };
     let revision = git_revision();
     let mut files = Vec::new();
     for (stage, file) in &ex.stages {
@@ -777,7 +800,7 @@ fn write(ex: &Export, opts: &Options, effects: EffectSet, origin: &Value) -> Res
             "file": name,
             "vectors": file.count,
             "fields_per_vector": file.fields.len(),
-            "fields": file.fields.iter().map(|f| f.manifest(frac)).collect::<Vec<_>>(),
+            "fields": file.fields.iter().map(|f| f.manifest(*frac)).collect::<Vec<_>>(),
             "flags": flags,
             "saturated": file.flags[0],
             "faces": if has_faces { json!(faces) } else { Value::Null },
@@ -809,14 +832,7 @@ fn write(ex: &Export, opts: &Options, effects: EffectSet, origin: &Value) -> Res
 /// block's exponent, a plain value in the format's units, an exponent or code as is).
 pub fn trace_fragment(f: &FragmentF64, effects: EffectSet, format: Format, table: usize) -> Result<Value, String> {
     let frags = [completed(*f, effects)];
-    let (ex, frac) = match format {
-        Format::I16f16 => (export_in::<fixed::types::I16F16>(&frags, effects, table, format)?, 16),
-        Format::I8f24 => (export_in::<fixed::types::I8F24>(&frags, effects, table, format)?, 24),
-        Format::I32f32 => (export_in::<fixed::types::I32F32>(&frags, effects, table, format)?, 32),
-        Format::I4f12 => (export_in::<fixed::types::I4F12>(&frags, effects, table, format)?, 12),
-        Format::I1f15 => (export_in::<fixed::types::I1F15>(&frags, effects, table, format)?, 15),
-        f => return Err(format!("--trace needs a fixed-point format, not {}", f.name())),
-    };
+    let Exported { export: ex, frac, .. } = export_format(&frags, effects, table, format)?;
     if let Some(e) = ex.unrepresentable.first() {
         return Err(e.clone());
     }
@@ -842,9 +858,9 @@ pub fn trace_fragment(f: &FragmentF64, effects: EffectSet, format: Format, table
                                     .iter()
                                     .position(|g| g.kind == Kind::Exponent)
                                     .map_or(0, |j| decode(words[i + j], EXP_BITS));
-                                json!(x as f64 * 2f64.powi(exp as i32 - frac))
+                                json!(x as f64 * 2f64.powi(exp as i32 - frac as i32))
                             }
-                            Kind::Plain => json!(x as f64 * 2f64.powi(-frac)),
+                            Kind::Plain => json!(x as f64 * 2f64.powi(-(frac as i32))),
                             Kind::Flags => json!(Flags(x as u16).names().collect::<Vec<_>>()),
                             Kind::Face => json!(Face::from_code(x as u8).map_or("?", Face::name)),
                             Kind::Exponent | Kind::Count => json!(x),
