@@ -130,10 +130,23 @@ function [F-1:0] isqrt;
     end
 endfunction
 
+// Scalar::from_q62: a Q62 constant rounded to nearest (ties up) and saturated to the word
+// (the saturation bit is dropped, as in from_q62). (q * 2^F + 2^61) >> 62 is the core's
+// formula for F < 62 and its exact left shift for F >= 62.
+function [WB-1:0] from_q62;
+    input signed [127:0] q;
+    reg signed [127:0] raw, word_max;
+    begin
+        word_max = (128'sd1 <<< (WB - 1)) - 1;
+        raw = ((q <<< F) + (128'sd1 <<< 61)) >>> 62;
+        if (raw > word_max) from_q62 = word_max[WB-1:0];
+        else if (raw < -word_max - 1) from_q62 = ~word_max[WB-1:0];
+        else from_q62 = raw[WB-1:0];
+    end
+endfunction
+
 // math::int_real(i) = (mantissa, exponent): exponent = bit length of |i|, mantissa =
-// from_q62(i << (62 - bits)), rounded to nearest (ties up) and saturated to the word (the
-// saturation bit is dropped, as in from_q62); 0 gives (0, 0). (q * 2^F + 2^61) >> 62 equals
-// from_q62's formula for F < 62 and its exact left shift for F >= 62.
+// from_q62(i << (62 - bits)); 0 gives (0, 0).
 function [31:0] int_real_e;
     input [31:0] i;
     reg [31:0] mag;
@@ -147,12 +160,6 @@ function [31:0] int_real_e;
 endfunction
 function [WB-1:0] int_real_m;
     input [31:0] i;
-    reg [65+F:0] raw;
-    begin
-        raw = {{(34 + F){i[31]}}, i} << (62 - int_real_e(i) + F);
-        raw = $signed(raw + {{(F + 4){1'b0}}, 1'b1, 61'b0}) >>> 62;
-        if (raw[65+F:WB-1] == {(67 + F - WB){raw[65+F]}}) int_real_m = raw[WB-1:0];
-        else int_real_m = {raw[65+F], {(WB - 1){~raw[65+F]}}};
-    end
+    int_real_m = from_q62($signed({{96{i[31]}}, i}) <<< (62 - int_real_e(i)));
 endfunction
 /* verilator lint_on VARHIDDEN */

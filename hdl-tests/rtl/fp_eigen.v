@@ -26,20 +26,6 @@ module fp_eigen #(parameter WB = 32, F = 16, T = 10) (
     // ---- table.rs, in i128 (128-bit signed) ----
     localparam signed [127:0] ONE_Q62 = 128'sd1 <<< 62;
     localparam signed [127:0] PI_Q62 = 128'sh0000_0000_0000_0000_c90f_daa2_2168_c235;  // round(pi 2^62)
-    localparam signed [127:0] WORD_MAX = (128'sd1 <<< (WB - 1)) - 1;
-
-    // Scalar::from_q62: round to nearest (ties up), saturated to the word. ((q << F) + 2^61)
-    // >> 62 is the core's formula for F < 62 and its exact left shift for F >= 62.
-    function [WB-1:0] from_q62;
-        input signed [127:0] q;
-        reg signed [127:0] raw;
-        begin
-            raw = ((q <<< F) + (ONE_Q62 >>> 1)) >>> 62;
-            if (raw > WORD_MAX) from_q62 = WORD_MAX[WB-1:0];
-            else if (raw < -WORD_MAX - 1) from_q62 = ~WORD_MAX[WB-1:0];
-            else from_q62 = raw[WB-1:0];
-        end
-    endfunction
 
     // sin (or cos, with want_cos) of the angle num * 45 / (T - 1) degrees in Q62: table.rs
     // angle_q62, then sin_cos_q62 (24 Taylor terms, floor shifts, truncating divisions) and

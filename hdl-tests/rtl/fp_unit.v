@@ -119,37 +119,31 @@ module fp_unit #(parameter WB = 32, F = 16, CURVATURE = 1, BUMP = 1, ROTATION = 
         end
     endgenerate
 
-    // The cube rotation: v_r, its derivatives and the bump derivatives.
+    // The cube rotation of v_r, its derivatives and (with bump) the bump derivatives; without
+    // rotation they pass unchanged.
+    localparam ROTATED = ROTATION ? (BUMP ? 5 : 3) : 0;
+    wire [15*WB-1:0] rot_in_m = {be2_m, be1_m, dry_m, drx_m, ray_m};
+    wire [5*32-1:0] rot_in_e = {be2_e, be1_e, dry_e, drx_e, ray_e};
+    wire [15*WB-1:0] rot_out_m;
+    wire [5*32-1:0] rot_out_e;
     wire [3*WB-1:0] rray_m, rdrx_m, rdry_m, rbe1_m, rbe2_m;
     wire [31:0] rray_e, rdrx_e, rdry_e, rbe1_e, rbe2_e;
     wire [8:0] f_rot [0:4];
+    genvar r;
     generate
-        if (ROTATION) begin : rotated
-            fp_rotate #(.WB(WB), .F(F)) rot_ray (a[0*WB +: WB], a[1*WB +: WB], a[2*WB +: WB], a[3*WB +: WB],
-                a[4*WB +: WB], a[5*WB +: WB], a[6*WB +: WB], a[7*WB +: WB], a[8*WB +: WB], ray_m, ray_e, rray_m,
-                rray_e, f_rot[0]);
-            fp_rotate #(.WB(WB), .F(F)) rot_drx (a[0*WB +: WB], a[1*WB +: WB], a[2*WB +: WB], a[3*WB +: WB],
-                a[4*WB +: WB], a[5*WB +: WB], a[6*WB +: WB], a[7*WB +: WB], a[8*WB +: WB], drx_m, drx_e, rdrx_m,
-                rdrx_e, f_rot[1]);
-            fp_rotate #(.WB(WB), .F(F)) rot_dry (a[0*WB +: WB], a[1*WB +: WB], a[2*WB +: WB], a[3*WB +: WB],
-                a[4*WB +: WB], a[5*WB +: WB], a[6*WB +: WB], a[7*WB +: WB], a[8*WB +: WB], dry_m, dry_e, rdry_m,
-                rdry_e, f_rot[2]);
-            if (BUMP) begin : rotated_bump
-                fp_rotate #(.WB(WB), .F(F)) rot_be1 (a[0*WB +: WB], a[1*WB +: WB], a[2*WB +: WB], a[3*WB +: WB],
-                    a[4*WB +: WB], a[5*WB +: WB], a[6*WB +: WB], a[7*WB +: WB], a[8*WB +: WB], be1_m, be1_e, rbe1_m,
-                    rbe1_e, f_rot[3]);
-                fp_rotate #(.WB(WB), .F(F)) rot_be2 (a[0*WB +: WB], a[1*WB +: WB], a[2*WB +: WB], a[3*WB +: WB],
-                    a[4*WB +: WB], a[5*WB +: WB], a[6*WB +: WB], a[7*WB +: WB], a[8*WB +: WB], be2_m, be2_e, rbe2_m,
-                    rbe2_e, f_rot[4]);
-            end else begin : rotated_smooth
-                assign {rbe1_m, rbe1_e, rbe2_m, rbe2_e, f_rot[3], f_rot[4]} = 0;
+        for (r = 0; r < 5; r = r + 1) begin : rotation
+            if (r < ROTATED) begin : rotated
+                fp_rotate #(.WB(WB), .F(F)) rot (a[0*WB +: WB], a[1*WB +: WB], a[2*WB +: WB], a[3*WB +: WB],
+                    a[4*WB +: WB], a[5*WB +: WB], a[6*WB +: WB], a[7*WB +: WB], a[8*WB +: WB], rot_in_m[r*3*WB +: 3*WB],
+                    rot_in_e[r*32 +: 32], rot_out_m[r*3*WB +: 3*WB], rot_out_e[r*32 +: 32], f_rot[r]);
+            end else begin : unrotated
+                assign {rot_out_m[r*3*WB +: 3*WB], rot_out_e[r*32 +: 32], f_rot[r]} =
+                    {rot_in_m[r*3*WB +: 3*WB], rot_in_e[r*32 +: 32], 9'b0};
             end
-        end else begin : unrotated
-            assign {rray_m, rray_e, rdrx_m, rdrx_e, rdry_m, rdry_e} = {ray_m, ray_e, drx_m, drx_e, dry_m, dry_e};
-            assign {rbe1_m, rbe1_e, rbe2_m, rbe2_e} = {be1_m, be1_e, be2_m, be2_e};
-            assign {f_rot[0], f_rot[1], f_rot[2], f_rot[3], f_rot[4]} = 0;
         end
     endgenerate
+    assign {rbe2_m, rbe1_m, rdry_m, rdrx_m, rray_m} = rot_out_m;
+    assign {rbe2_e, rbe1_e, rdry_e, rdrx_e, rray_e} = rot_out_e;
 
     // Step 5: face, coordinates, Jacobian; D's columns and M e1, M e2.
     wire [2:0] face_c;
@@ -199,8 +193,7 @@ module fp_unit #(parameter WB = 32, F = 16, CURVATURE = 1, BUMP = 1, ROTATION = 
     wire [WB:0] lod_degenerate = round(widen(int_real_m({27'b0, fs})), int_real_e({27'b0, fs}));
     wire [8:0] flags_degenerate = ((n_zero ? flags_in : flags_reflect) & SATURATED) | DEGENERATE
                                   | (lod_degenerate[WB] ? SATURATED : 9'b0);
-    // 1.0 (from_q62(2^62): the largest word where the format has no integer bit).
-    localparam [WB-1:0] ONE = (F >= WB - 1) ? {1'b0, {(WB - 1){1'b1}}} : ({{(WB - 1){1'b0}}, 1'b1} << F);
+    localparam [WB-1:0] ONE = from_q62(128'sd1 <<< 62);  // 1.0, saturated where F = WB - 1
     localparam [2:0] POS_Z = 3'd4;
 
     always @(posedge clk) begin
