@@ -47,4 +47,22 @@ fn reduced_pipeline_is_bit_identical(format: Format) {
     });
 }
 
-crate::format_tests!(reduced_pipeline_is_bit_identical);
+/// The fragment proptest found (committed in reduced.proptest-regressions, kept here so it
+/// runs wherever the file is not found): in I4F12 a derivative of the ray floors to a
+/// mantissa of -1, which a renormalisation by magnitude shifted once more, so the identity
+/// rotation lost a bit (decision 36).
+fn floored_to_minus_one(format: Format) {
+    let mut f = FragmentF64::new(
+        glam::DVec3::new(17.32898648030619, -52.155667705801164, 22.681156724245724),
+        glam::DVec3::new(23.340508725526234, 16.316670638368237, -55.01470300576377),
+    );
+    f.dv_dx = glam::DVec3::new(-0.08625587385043058, -0.13706884952835732, -0.24929021767977722);
+    f.dv_dy = glam::DVec3::new(-0.2709725776365429, -0.03975357290336718, 0.11561606084789404);
+    f.face_size = 64;
+    f.max_aniso = 1;
+    f.pixel_radius = 1.0656733751754843;
+    let rotation = format != Format::I1f15;
+    assert!(footprint_sim::with_format!(format, S => neutral::<S>(&f, rotation)));
+}
+
+crate::format_tests!(reduced_pipeline_is_bit_identical, floored_to_minus_one);

@@ -2,14 +2,15 @@
 //! computes (glam's `math.rs` lesson), so tests exercise what ships.
 //!
 //! A [`Block`] is `N` mantissas sharing one power-of-two exponent: value `m_i * 2^exp`.
-//! Normalised, its largest |mantissa| lies in [1/2, 1), or all are zero and `exp = 0`
-//! (method.md 2b, applied at every stage boundary). A [`Term`] is an exact wide value with
+//! Normalised, its largest mantissa lies in [1/2, 1) or [-1, -1/2) (the two's-complement
+//! leading bit, [`Scalar::wide_lead`]), or all are zero and `exp = 0` (method.md 2b, applied
+//! at every stage boundary; decision 36: normalising a normalised block changes no bit). A [`Term`] is an exact wide value with
 //! an exponent. Rules, the same in every format and in RTL:
 //! - products of mantissas are exact (wide); a factor 2 is an exponent increment;
 //! - terms of a sum are aligned to the largest exponent among the nonzero terms by an
 //!   arithmetic (floor) shift of the wide values, then added exactly (saturating);
-//! - a group of wide results is normalised by one shift chosen from its largest magnitude
-//!   and rounded once (floor) to the format;
+//! - a group of wide results is normalised by one shift chosen from its leading bit and
+//!   rounded once (floor) to the format;
 //! - a divisor of zero gives the numerator's saturated sign (0 for 0/0) and `div_guard`.
 
 use crate::flags::Flags;
@@ -64,7 +65,7 @@ impl<S: Scalar, const N: usize> Block<S, N> {
         self.mantissa.get(i).copied().unwrap_or(S::ZERO)
     }
 
-    /// The block renormalised (method.md 2b); exact unless a mantissa had |m| >= 1.
+    /// The block renormalised (method.md 2b); exact unless a mantissa lay outside [-1, 1).
     pub fn normalised(&self, flags: &mut Flags) -> Self {
         normalise(core::array::from_fn(|i| self.term(i)), flags)
     }
@@ -149,11 +150,12 @@ pub fn dot<S: Scalar, const N: usize>(a: &Block<S, N>, b: &Block<S, N>, flags: &
 }
 
 /// Terms normalised into one block: aligned to a common exponent, shifted so the largest
-/// magnitude lies in [1/2, 1), rounded once (floor). All zero gives exponent 0.
+/// lies in [1/2, 1) or [-1, -1/2), rounded once (floor, which stays in those ranges, so a
+/// normalised block renormalises to itself). All zero gives exponent 0.
 pub fn normalise<S: Scalar, const N: usize>(terms: [Term<S>; N], flags: &mut Flags) -> Block<S, N> {
     let exp = common_exp(&terms);
     let wide: [S::Wide; N] = core::array::from_fn(|i| aligned(&terms[i], exp));
-    let top = wide.iter().filter_map(|w| S::wide_log2(*w)).max();
+    let top = wide.iter().filter_map(|w| S::wide_lead(*w)).max();
     let Some(top) = top else {
         return Block::ZERO;
     };
@@ -187,12 +189,12 @@ pub fn term_to_plain<S: Scalar>(t: Term<S>, flags: &mut Flags) -> S {
     m
 }
 
-/// `a / b`, normalised: the numerator is first shifted into [1/4, 1/2) (exact, or floor
-/// when it was larger), the divisor is a normalised mantissa in [1/2, 1), so the quotient,
-/// truncated toward zero, lies in (1/4, 1) in every format. A zero divisor gives the
+/// `a / b`, normalised: the numerator is first shifted into [1/4, 1/2) or [-1/2, -1/4)
+/// (exact, or floor when it was larger), the divisor is a normalised mantissa, so the
+/// quotient, truncated toward zero, lies in [1/4, 1) or [-1, -1/4] in every format. A zero divisor gives the
 /// numerator's saturated sign (0 for 0/0) and raises `div_guard` (method.md 2b).
 pub fn div<S: Scalar>(a: Term<S>, b: &Real<S>, flags: &mut Flags) -> Real<S> {
-    let Some(top) = S::wide_log2(a.wide) else {
+    let Some(top) = S::wide_lead(a.wide) else {
         if b.is_zero() {
             flags.insert(Flags::DIV_GUARD);
         }
@@ -220,7 +222,7 @@ pub fn div<S: Scalar>(a: Term<S>, b: &Real<S>, flags: &mut Flags) -> Real<S> {
 pub fn sqrt_term<S: Scalar>(t: Term<S>, flags: &mut Flags) -> Real<S> {
     // Bring the wide value into [1/8, 1) with an even exponent, so that its floor root
     // lies in [1/2^1.5, 1) and keeps full precision in every format.
-    let Some(top) = S::wide_log2(t.wide) else {
+    let Some(top) = S::wide_lead(t.wide) else {
         return Real::ZERO;
     };
     let mut shift = -(top + 1);
@@ -250,7 +252,7 @@ pub fn cmp_terms<S: Scalar>(a: Term<S>, b: Term<S>) -> Ordering {
         return sa.cmp(&sb);
     }
     // Same sign, both nonzero: compare magnitudes by leading bit, then exactly.
-    let (ma, mb) = (a.wide_log2_at(), b.wide_log2_at());
+    let (ma, mb) = (a.lead_at(), b.lead_at());
     let by_magnitude = if ma != mb {
         ma.cmp(&mb)
     } else {
@@ -269,9 +271,10 @@ pub fn cmp_terms<S: Scalar>(a: Term<S>, b: Term<S>) -> Ordering {
 }
 
 impl<S: Scalar> Term<S> {
-    /// `floor(log2 |value|)` (meaningful for nonzero terms).
-    fn wide_log2_at(&self) -> i32 {
-        S::wide_log2(self.wide).unwrap_or(i32::MIN / 2).saturating_add(self.exp)
+    /// The value's leading bit (meaningful for nonzero terms): for one sign it orders the
+    /// magnitudes, as `floor(log2 |value|)` would.
+    fn lead_at(&self) -> i32 {
+        S::wide_lead(self.wide).unwrap_or(i32::MIN / 2).saturating_add(self.exp)
     }
 }
 

@@ -52,8 +52,10 @@ pub trait Scalar: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static 
     fn wide_neg(a: Self::Wide) -> Self::Wide;
     /// `a * 2^k`: exact for `k >= 0` unless it saturates (`true`), floor for `k < 0`.
     fn wide_shift(a: Self::Wide, k: i32) -> (Self::Wide, bool);
-    /// `floor(log2 |a|)`, `None` for zero.
-    fn wide_log2(a: Self::Wide) -> Option<i32>;
+    /// The position of `a`'s leading bit in two's complement, `None` for zero: the `k` with
+    /// `2^k <= a < 2^(k+1)`, or `-2^(k+1) <= a < -2^k`, so that `a * 2^-(k+1)` lies in
+    /// [1/2, 1) or [-1, -1/2) (`floor(log2 |a|)`, one less at a negative power of two).
+    fn wide_lead(a: Self::Wide) -> Option<i32>;
     /// `floor(a * 2^k)` in the format, saturating; `true` when it saturated.
     fn round(a: Self::Wide, k: i32) -> (Self, bool);
     /// `floor(sqrt(a))` in the format (0 for `a <= 0`), saturating; `true` when it saturated.
@@ -125,13 +127,14 @@ macro_rules! impl_fixed {
             fn wide_shift(a: i128, k: i32) -> (i128, bool) {
                 shift_i128(a, k)
             }
-            fn wide_log2(a: i128) -> Option<i32> {
-                let mag = a.unsigned_abs();
-                if mag == 0 {
-                    None
-                } else {
-                    Some(mag.ilog2() as i32 - 2 * Self::FRAC_NBITS as i32)
+            fn wide_lead(a: i128) -> Option<i32> {
+                if a == 0 {
+                    return None;
                 }
+                // The bits below the sign that differ from it: `!a` is `-a - 1` for a < 0.
+                let significant = if a < 0 { !a } else { a } as u128;
+                let bits = (u128::BITS - significant.leading_zeros()) as i32;
+                Some(bits - 1 - 2 * Self::FRAC_NBITS as i32)
             }
             fn round(a: i128, k: i32) -> (Self, bool) {
                 let (raw, sat_shift) = shift_i128(a, k.saturating_sub(Self::FRAC_NBITS as i32));
@@ -251,10 +254,15 @@ macro_rules! impl_float {
                 ($make, false)
             }
             fn mul_wide(a: Self, b: Self) -> $raw {
-                let $x = a;
-                let a = $get;
-                let $x = b;
-                a * $get
+                let lhs = {
+                    let $x = a;
+                    $get
+                };
+                let rhs = {
+                    let $x = b;
+                    $get
+                };
+                lhs * rhs
             }
             fn widen(a: Self) -> $raw {
                 let $x = a;
@@ -269,11 +277,12 @@ macro_rules! impl_float {
             fn wide_shift(a: $raw, k: i32) -> ($raw, bool) {
                 finite_or_saturated($scalbn(a, k))
             }
-            fn wide_log2(a: $raw) -> Option<i32> {
+            fn wide_lead(a: $raw) -> Option<i32> {
                 if a == 0.0 || !a.is_finite() {
                     None
                 } else {
-                    Some($frexp(a).1 - 1)
+                    let (m, e) = $frexp(a);
+                    Some(if m == -0.5 { e - 2 } else { e - 1 })
                 }
             }
             fn round(a: $raw, k: i32) -> (Self, bool) {

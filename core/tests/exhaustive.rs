@@ -60,8 +60,8 @@ macro_rules! per_format {
                 assert!(<S as Scalar>::div(1, S::ZERO).is_none());
             }
 
-            /// Normalising any single mantissa lands in [1/2, 1); it is exact below 1 in
-            /// magnitude, and a floor (one unit of the shifted mantissa) above.
+            /// Normalising any single mantissa lands in [1/2, 1) or [-1, -1/2); it is exact
+            /// in [-1, 1), and a floor (one unit of the shifted mantissa) outside.
             #[test]
             fn normalise_every_mantissa() {
                 for bits in <$int>::MIN..=<$int>::MAX {
@@ -70,16 +70,33 @@ macro_rules! per_format {
                     let b = Block::<S, 1>::plain([x]).normalised(&mut flags);
                     let value = b.mantissa[0].to_num::<f64>() * 2f64.powi(b.exp);
                     let x64 = x.to_num::<f64>();
-                    if x64.abs() < 1.0 {
+                    if (-1.0..1.0).contains(&x64) {
                         assert_eq!(value, x64, "{x}");
                     } else {
                         let unit = 2f64.powi(b.exp - S::FRAC_NBITS as i32);
                         assert!(value <= x64 && x64 - value < unit, "{x}: {value}");
                     }
                     if bits != 0 {
-                        let m = b.mantissa[0].to_num::<f64>().abs();
-                        assert!((0.5..=1.0).contains(&m), "{x}: mantissa {m}");
+                        let m = b.mantissa[0].to_num::<f64>();
+                        assert!((0.5..1.0).contains(&m) || (-1.0..-0.5).contains(&m), "{x}: mantissa {m}");
                     }
+                    assert_eq!(flags, Flags::NONE);
+                }
+            }
+
+            /// Normalising is idempotent (decision 36): a normalised block renormalises to
+            /// itself, bit for bit, for every mantissa as the block's largest entry beside
+            /// small and negative companions, and after a floor (a mantissa plus one wide
+            /// unit, which floors -1/2 + 2^-2F to a mantissa of -1).
+            #[test]
+            fn normalised_block_renormalises_to_itself() {
+                for bits in <$int>::MIN..=<$int>::MAX {
+                    let x = S::from_bits(bits);
+                    let mut flags = Flags::NONE;
+                    let plain = Block::<S, 3>::plain([x, S::from_bits(-1), S::from_bits(bits / 3)]).normalised(&mut flags);
+                    let floored = math::normalise([Term::<S> { wide: S::widen(x) + 1, exp: 0 }], &mut flags);
+                    assert_eq!(plain.normalised(&mut flags), plain, "{x}");
+                    assert_eq!(floored.normalised(&mut flags), floored, "{x} + 2^-2F");
                     assert_eq!(flags, Flags::NONE);
                 }
             }

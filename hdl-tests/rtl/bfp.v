@@ -45,10 +45,11 @@ module bfp_sum #(parameter N = 2, WB = 32, F = 16) (
     end
 endmodule
 
-// math::normalise: the terms aligned, then shifted by one amount so that the largest
-// magnitude lies in [1/2, 1) and floored to the word; all zero gives 0 with exponent 0.
-// With top = floor(log2 max |aligned|) (raw bits), mantissa i = floor(aligned_i * 2^(F-1-top))
-// and |aligned_i| < 2^(top+1) puts it in [-2^F, 2^F): it never saturates.
+// math::normalise: the terms aligned, then shifted by one amount so that the largest lies
+// in [1/2, 1) or [-1, -1/2) and floored to the word; all zero gives 0 with exponent 0.
+// With width = the significant bits of the leading entry (raw bits), mantissa
+// i = floor(aligned_i * 2^(F-width)) and -2^width <= aligned_i < 2^width puts it in
+// [-2^F, 2^F): it never saturates.
 module bfp_normalise #(parameter N = 1, WB = 32, F = 16) (
     input      [N*(2*WB+4)-1:0] wide,
     input      [N*32-1:0]       exps,
@@ -60,23 +61,28 @@ module bfp_normalise #(parameter N = 1, WB = 32, F = 16) (
     wire [N*W-1:0] aligned;
     wire [31:0] exp;
     bfp_align #(.N(N), .WB(WB), .F(F)) align (.wide(wide), .exps(exps), .aligned(aligned), .exp(exp));
-    reg [W-1:0] mags;          // OR of the magnitudes: its leading bit is the largest's
-    reg [31:0] top;
+    reg [W-1:0] bits;          // OR of the entries' wide_unsigned: the leading entry's width
+    reg nonzero;
+    reg [31:0] width;
     reg [W-1:0] a;
-    reg signed [W+F-2:0] v;
+    reg signed [W+F-1:0] v;
     integer i;
     always @* begin
-        mags = 0;
-        for (i = 0; i < N; i = i + 1) mags = mags | wide_mag(aligned[i*W +: W]);
-        top = wide_msb(mags);
+        bits = 0;
+        nonzero = 0;
+        for (i = 0; i < N; i = i + 1) begin
+            bits = bits | wide_unsigned(aligned[i*W +: W]);
+            nonzero = nonzero | (aligned[i*W +: W] != 0);
+        end
+        width = wide_width(bits);
         for (i = 0; i < N; i = i + 1) begin
             a = aligned[i*W +: W];
-            v = {{F{a[W-1]}}, a[W-2:0]} << (F - 1);
-            v = v >>> top;
+            v = {{F{a[W-1]}}, a} << F;
+            v = v >>> width;
             m[i*WB +: WB] = v[WB-1:0];
         end
-        // The core's shift is -(wide_log2 + 1) = 2F-1-top.
-        e = (mags == 0) ? 0 : exp_sub(exp, 2 * F - 1 - top);
+        // The core's shift is -(wide_lead + 1) = 2F-width.
+        e = nonzero ? exp_sub(exp, 2 * F - width) : 0;
     end
 endmodule
 
@@ -132,17 +138,17 @@ module bfp_div #(parameter WB = 32, F = 16) (
     `include "bfp_functions.vh"
     wire a_zero = a_wide == 0;
     wire b_zero = b_m == 0;
-    wire [31:0] top = wide_msb(wide_mag(a_wide));
-    // The core's shift -(wide_log2 + 2) = 2F-2-top.
-    wire [31:0] exp = exp_sub(exp_sub(a_exp, 2 * F - 2 - top), b_exp);
+    wire [31:0] width = wide_width(wide_unsigned(a_wide));
+    // The core's shift -(wide_lead + 2) = 2F-1-width.
+    wire [31:0] exp = exp_sub(exp_sub(a_exp, 2 * F - 1 - width), b_exp);
     wire [WB-1:0] divisor = b_zero ? {{(WB - 1){1'b0}}, 1'b1} : b_m;  // Verilog's x/0 is X
     localparam QW = (2 * F + 1 > WB) ? 2 * F + 1 : WB;  // the divider: num, divisor, quotient
-    reg signed [W+2*F-3:0] num;
+    reg signed [W+2*F-2:0] num;
     reg [QW-1:0] q;
     reg [WB:0] quot;                                                      // {saturated, q}
     always @* begin
-        num = {{(2 * F - 1){a_wide[W-1]}}, a_wide[W-2:0]} << (2 * F - 2);
-        num = num >>> top;                                                // |num| <= 2^(2F-1)
+        num = {{(2 * F - 1){a_wide[W-1]}}, a_wide} << (2 * F - 1);
+        num = num >>> width;                                              // |num| <= 2^(2F-1)
         q = $signed(num[QW-1:0]) / $signed({{(QW - WB + 1){divisor[WB-1]}}, divisor[WB-2:0]});
         quot = saturate({{(WX - QW){q[QW-1]}}, q});
     end
@@ -166,8 +172,8 @@ module bfp_sqrt #(parameter WB = 32, F = 16) (
 );
     localparam W = 2 * WB + 4;
     `include "bfp_functions.vh"
-    wire [31:0] top = wide_msb(wide_mag(t_wide));
-    // The core's shift -(wide_log2 + 1) = 2F-1-top, one less if t_exp - shift is odd
+    wire [31:0] top = wide_msb(t_wide);   // a root's value matters only for t > 0
+    // The core's shift -(wide_lead + 1) = 2F-1-top, one less if t_exp - shift is odd
     // (saturating: i32::MAX is odd, i32::MIN even); exp0 + 1 saturates as t_exp - (shift-1).
     wire [31:0] exp0 = exp_sub(t_exp, 2 * F - 1 - top);
     wire odd = exp0[0];
@@ -185,7 +191,8 @@ module bfp_sqrt #(parameter WB = 32, F = 16) (
 endmodule
 
 // math::cmp_terms: the exact order of two terms' values. The core orders by sign, then by
-// floor(log2 |value|) (saturating, which keeps the order), then exactly after shifting to
+// the leading bit (wide_lead plus exponent, saturating: for one sign the order of
+// floor(log2 |value|)), then exactly after shifting to
 // the smaller exponent; here the leading-bit positions are exact (34 bits) and equal ones
 // compare the magnitudes shifted up to their top bit, the same order in every case.
 module bfp_cmp #(parameter WB = 32, F = 16) (

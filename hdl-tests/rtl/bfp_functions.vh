@@ -66,7 +66,7 @@ function [W-1:0] wide_mag;
     wide_mag = a[W-1] ? -a : a;
 endfunction
 
-// floor(log2 x) of a nonzero unsigned x; Scalar::wide_log2(a) is wide_msb(wide_mag(a)) - 2F.
+// floor(log2 x) of a nonzero unsigned x (0 for x = 0).
 function [31:0] wide_msb;
     input [W-1:0] x;
     integer b;
@@ -75,6 +75,20 @@ function [31:0] wide_msb;
         for (b = 1; b < W; b = b + 1)
             if (x[b]) wide_msb = b;
     end
+endfunction
+
+// The bits below the sign that differ from it: a for a >= 0, ~a = -a-1 for a < 0. Their
+// OR over a block has the leading bit of the block's leading entry.
+function [W-1:0] wide_unsigned;
+    input [W-1:0] a;
+    wide_unsigned = a ^ {W{a[W-1]}};
+endfunction
+
+// The significant width of an unsigned x: its leading bit's position plus one, 0 for x = 0.
+// Scalar::wide_lead(a) of a nonzero a is wide_width(wide_unsigned(a)) - 1 - 2F.
+function [31:0] wide_width;
+    input [W-1:0] x;
+    wide_width = (x == 0) ? 0 : wide_msb(x) + 1;
 endfunction
 
 // floor(a / 2^n) (math::aligned, a right shift_i128; any n >= W gives the sign).

@@ -81,8 +81,8 @@ impl Scalar for Counted {
     fn wide_shift(a: f64, k: i32) -> (f64, bool) {
         <f64 as Scalar>::wide_shift(a, k)
     }
-    fn wide_log2(a: f64) -> Option<i32> {
-        <f64 as Scalar>::wide_log2(a)
+    fn wide_lead(a: f64) -> Option<i32> {
+        <f64 as Scalar>::wide_lead(a)
     }
     fn round(a: f64, k: i32) -> (Self, bool) {
         count(|o| o.round += 1);
