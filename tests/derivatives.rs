@@ -24,11 +24,22 @@ fn uv_on(face: u8, v: DVec3, n: DVec3) -> Option<[f64; 2]> {
     (f == face).then_some(uv)
 }
 
+/// How much the rounding of dv_r is amplified in a column of D: D sees only the part of
+/// dv_r across v_r (the face projection), so a nearly radial dv_r leaves a small difference
+/// of large rounded values, and its relative error grows by |dv_r| / |dv_r across v_r|.
+fn projection_condition(v: DVec3, n: DVec3, dv: DVec3, dn: DVec3) -> f64 {
+    let ray = reference::reflect(v, n).normalize();
+    let dr = reference::reflected_derivative(v, n, dv, dn);
+    let across = dr - ray * dr.dot(ray);
+    (dr.length() / across.length()).max(1.0)
+}
+
 fn d_matches_finite_differences(format: Format) {
-    // The differences themselves err by about 1e-6; the format by its documented bound.
+    // The differences themselves err by about 1e-6; the format by its documented bound,
+    // times the projection's condition.
     let Some(bounds) = footprint_sim::bounds::bounds(format) else { return };
     let tol = (2.0 * bounds.axes_rel).max(1e-5);
-    let config = ProptestConfig { cases: 200, ..ProptestConfig::default() };
+    let config = crate::support::config(200);
     let effects = EffectSet { curvature: true, bump: false, rotation: false };
     proptest!(config, |(f in fragments(effects))| {
         let (face, d) = footprint_sim::with_format!(format, S => core_d::<S>(&f));
@@ -41,7 +52,12 @@ fn d_matches_finite_differences(format: Format) {
             let fd = [(p[0] - m[0]) / (2.0 * h), (p[1] - m[1]) / (2.0 * h)];
             let scale = fd[0].hypot(fd[1]).max(d[col][0].hypot(d[col][1]));
             let err = (fd[0] - d[col][0]).hypot(fd[1] - d[col][1]);
-            prop_assert!(err <= tol * scale + 1e-12, "column {col}: core {:?} vs differences {fd:?}", d[col]);
+            let condition = projection_condition(f.v, f.n, dv, dn);
+            prop_assert!(
+                err <= tol * condition * scale + 1e-12,
+                "column {col}: core {:?} vs differences {fd:?} (condition {condition})",
+                d[col]
+            );
         }
     });
 }

@@ -2,16 +2,12 @@
 //! |r1| = 1 within the format's resolution, the reflected ray keeps its angle with the
 //! normal, and power-of-two scaling of an input group changes no bit.
 
-use crate::support::{effect_sets, fragments};
+use crate::support::{config, effect_sets, fragments};
 use footprint_core::{Exact, Fragment, Full};
 use footprint_sim::convert::{self, HostScalar};
 use footprint_sim::formats::{self, Format, TableMode};
 use footprint_sim::fragment::FragmentF64;
 use proptest::prelude::*;
-
-fn config(cases: u32) -> ProptestConfig {
-    ProptestConfig { cases, ..ProptestConfig::default() }
-}
 
 /// cos of the angle between v_r and n_mod against that between -v and n_mod (eq. 4 keeps
 /// it), from the core's own trace in format S.

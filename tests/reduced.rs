@@ -39,7 +39,7 @@ fn neutral<S: HostScalar>(f: &FragmentF64, rotation: bool) -> bool {
 }
 
 fn reduced_pipeline_is_bit_identical(format: Format) {
-    let config = ProptestConfig { cases: 200, ..ProptestConfig::default() };
+    let config = crate::support::config(200);
     let rotation = format != Format::I1f15;
     proptest!(config, |(f in fragments(EffectSet::default()))| {
         let same = footprint_sim::with_format!(format, S => neutral::<S>(&f, rotation));

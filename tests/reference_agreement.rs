@@ -11,10 +11,13 @@ use footprint_sim::reference;
 use proptest::prelude::*;
 
 /// Whether the reference sits so close to `flag`'s threshold that the format's bounds allow
-/// either decision (anisotropy at max_aniso, lod at log2 face_size).
+/// either decision (anisotropy at max_aniso, lod at log2 face_size, a face tie at an edge:
+/// the core ties when the two largest components of its rounded ray are equal).
 fn marginal(flag: Flags, f: &FragmentF64, r: &FootprintF64, b: &Bounds) -> bool {
     let texels = f.face_size as f64 / 2.0;
-    if flag == Flags::ANISO_CLAMPED {
+    if flag == Flags::FACE_TIE {
+        1.0 - r.uv[0].abs().max(r.uv[1].abs()) <= b.uv_abs
+    } else if flag == Flags::ANISO_CLAMPED {
         let ratio = (r.axes[0] * texels).max(1.0) / (r.axes[1] * texels).max(1.0);
         (ratio / f.max_aniso as f64 - 1.0).abs() <= 4.0 * b.axes_rel
     } else if flag == Flags::LOD_CLAMPED {
@@ -25,7 +28,7 @@ fn marginal(flag: Flags, f: &FragmentF64, r: &FootprintF64, b: &Bounds) -> bool 
 }
 
 fn agrees_with_reference(format: Format) {
-    let config = ProptestConfig { cases: 400, ..ProptestConfig::default() };
+    let config = support::config(400);
     proptest!(config, |(f in effect_sets().prop_flat_map(fragments))| {
         let r = reference::footprint(&f);
         let fp = support::core(&f, format);

@@ -4,7 +4,7 @@
 //! and stability: agreement with the f64 reference within the format's bounds where no
 //! guard fired, and continuity (a tiny change gives a tiny change).
 
-use crate::support::{self, assert_well_formed};
+use crate::support::{self, assert_well_formed, config};
 use footprint_core::Flags;
 use footprint_sim::bounds::bounds;
 use footprint_sim::compare::compare;
@@ -13,10 +13,6 @@ use footprint_sim::fragment::{BumpF64, FootprintF64, FragmentF64};
 use footprint_sim::reference;
 use glam::DVec3;
 use proptest::prelude::*;
-
-fn config(cases: u32) -> ProptestConfig {
-    ProptestConfig { cases, ..ProptestConfig::default() }
-}
 
 /// A unit vector from two angles.
 fn direction() -> impl Strategy<Value = DVec3> {
@@ -165,7 +161,15 @@ fn thin_and_wide(format: Format) {
         f.dv_dy = DVec3::new(-theta.sin(), theta.cos(), 0.0) * s / 10f64.powf(ratio);
         let fp = check(&f, format, MODES[mode], "thin/wide")?;
         let r = reference::footprint(&f);
-        prop_assert_eq!(fp.probes == 16, r.probes == 16, "aniso clamp differs: {:?} vs {:?}", fp, r);
+        // N = 16 iff the axis ratio exceeds 8 (N is the next power of two, at most 16): near
+        // 8 the format's axes bound allows either (f32fast has none: its square root and
+        // reciprocal err by up to 12.5 %).
+        let texels = f.face_size as f64 / 2.0;
+        let ratio = (r.axes[0] * texels).max(1.0) / (r.axes[1] * texels).max(1.0);
+        let tolerance = bounds(format).map_or(0.25, |b| 4.0 * b.axes_rel);
+        if (ratio / (f.max_aniso as f64 / 2.0) - 1.0).abs() > tolerance {
+            prop_assert_eq!(fp.probes == 16, r.probes == 16, "N = 16 differs: {:?} vs {:?}", fp, r);
+        }
         within_bounds(&f, &fp, format)?;
     });
 }

@@ -5,6 +5,7 @@ use footprint_sim::formats::{self, Format, TableMode};
 use footprint_sim::fragment::{BumpF64, FootprintF64, FragmentF64};
 use glam::{DMat3, DQuat, DVec3};
 use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
 
 /// Generates `#[test] fn $test()` calling `$test(Format::X)` in one module per format.
 #[macro_export]
@@ -19,6 +20,17 @@ macro_rules! format_tests {
     (@one [$($test:ident),*] $format:ident) => {
         $(#[test] fn $test() { super::$test(footprint_sim::formats::Format::$format) })*
     };
+}
+
+/// A proptest configuration of `cases` cases whose failures are saved beside the test's
+/// source (`tests/NAME.proptest-regressions`, committed) and replayed first: the crate root
+/// is `tests.rs`, so the default's search for lib.rs would only warn and fall back to this.
+pub fn config(cases: u32) -> ProptestConfig {
+    ProptestConfig {
+        cases,
+        failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("proptest-regressions"))),
+        ..ProptestConfig::default()
+    }
 }
 
 /// The core in `format` with exact eigenvectors and the effects the fragment calls for.

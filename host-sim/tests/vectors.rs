@@ -244,8 +244,9 @@ fn bad_flags_are_errors_and_write_nothing() {
 }
 
 /// `eval --trace` on v = (0, 0, -1), n = (0, 0, 1) in I16F16, by hand: n renormalises to
-/// 0.5 * 2^1 (raw 0x8000, exponent 1), v to -0.5 * 2^1; n.n = 0.25 * 2^2 = 0.5 * 2^1;
-/// v.n = -0.5 * 2^1; v_r = v (n.n) - 2 n (v.n) = (0, 0, 1) = 0.5 * 2^1.
+/// 0.5 * 2^1 (raw 0x8000, exponent 1), v to -1 * 2^0 (raw 0xffff0000: a negative leading
+/// entry lies in [-1, -1/2), decision 36); n.n = 0.25 * 2^2 = 0.5 * 2^1; v.n = -0.5 * 2^1 =
+/// -1 * 2^0; v_r = v (n.n) - 2 n (v.n) = (0, 0, 1) = 0.5 * 2^1.
 #[test]
 fn trace_prints_hand_checked_stage_values() {
     let mut child = Command::new(env!("CARGO_BIN_EXE_footprint"))
@@ -263,10 +264,12 @@ fn trace_prints_hand_checked_stage_values() {
     let hex = |k: &str| r[k]["hex"].as_str().unwrap().to_string();
     assert_eq!(hex("n.m2"), "00008000");
     assert_eq!(hex("n.e"), "00000001");
-    assert_eq!(hex("v.m2"), "ffff8000");
+    assert_eq!(hex("v.m2"), "ffff0000");
+    assert_eq!(hex("v.e"), "00000000");
     assert_eq!(hex("n_dot_n.m"), "00008000");
     assert_eq!(hex("n_dot_n.e"), "00000001");
-    assert_eq!(hex("v_dot_n.m"), "ffff8000");
+    assert_eq!(hex("v_dot_n.m"), "ffff0000");
+    assert_eq!(hex("v_dot_n.e"), "00000000");
     assert_eq!(hex("ray.m2"), "00008000");
     assert_eq!(hex("ray.e"), "00000001");
     assert_eq!(r["ray.m2"]["value"], 1.0);
