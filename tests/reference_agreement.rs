@@ -10,12 +10,27 @@ use footprint_sim::fragment::{FootprintF64, FragmentF64};
 use footprint_sim::reference;
 use proptest::prelude::*;
 
+/// The cosine of the angle between the view ray and the reference's perturbed normal.
+fn view_cosine(f: &FragmentF64) -> f64 {
+    let n = match f.bump {
+        Some(bump) => {
+            let (e1, e2, _) = reference::local_frame(f.n, bump.h);
+            reference::perturbed_normal(f.n, e1, e2, bump.b)
+        }
+        None => f.n,
+    };
+    f.v.normalize().dot(n.normalize())
+}
+
 /// Whether the reference sits so close to `flag`'s threshold that the format's bounds allow
 /// either decision (anisotropy at max_aniso, lod at log2 face_size, a face tie at an edge:
-/// the core ties when the two largest components of its rounded ray are equal).
-fn marginal(flag: Flags, f: &FragmentF64, r: &FootprintF64, b: &Bounds) -> bool {
+/// the core ties when the two largest components of its rounded ray are equal; backfacing
+/// within 64 units of resolution of grazing, the margin of the grazing test in stability.rs).
+fn marginal(flag: Flags, f: &FragmentF64, r: &FootprintF64, b: &Bounds, format: Format) -> bool {
     let texels = f.face_size as f64 / 2.0;
-    if flag == Flags::FACE_TIE {
+    if flag == Flags::BACKFACING {
+        view_cosine(f).abs() <= 64.0 * format.resolution()
+    } else if flag == Flags::FACE_TIE {
         1.0 - r.uv[0].abs().max(r.uv[1].abs()) <= b.uv_abs
     } else if flag == Flags::ANISO_CLAMPED {
         let ratio = (r.axes[0] * texels).max(1.0) / (r.axes[1] * texels).max(1.0);
@@ -40,7 +55,7 @@ fn agrees_with_reference(format: Format) {
         }
         let differ = Flags(fp.flags ^ r.flags);
         prop_assert!(
-            Flags::ALL.iter().all(|(flag, _)| !differ.contains(*flag) || marginal(*flag, &f, &r, &b)),
+            Flags::ALL.iter().all(|(flag, _)| !differ.contains(*flag) || marginal(*flag, &f, &r, &b, format)),
             "flags {:?} vs reference {:?}", Flags(fp.flags).names().collect::<Vec<_>>(), Flags(r.flags).names().collect::<Vec<_>>()
         );
         prop_assert!(e.k_rel <= b.k_rel, "K rel {} > {}", e.k_rel, b.k_rel);
