@@ -436,6 +436,27 @@ pub struct Formats {
     pub f64: bool,
 }
 
+/// One effect set and eigenvector mode in every format the build runs (fixed point first).
+fn every_format<E: Effects, V: Eigenvectors, C: Counter>(
+    c: &mut C,
+    effects: &str,
+    target: &str,
+    empty: u32,
+    formats: Formats,
+    out: &mut dyn FnMut(&str),
+) -> bool {
+    let mut ok = batch::<I16F16, E, V, C>(c, effects, target, empty, out);
+    ok &= batch::<I8F24, E, V, C>(c, effects, target, empty, out);
+    ok &= batch::<I32F32, E, V, C>(c, effects, target, empty, out);
+    if formats.f32 {
+        ok &= batch::<f32, E, V, C>(c, effects, target, empty, out);
+    }
+    if formats.f64 {
+        ok &= batch::<f64, E, V, C>(c, effects, target, empty, out);
+    }
+    ok
+}
+
 /// Every batch: both effect sets, every format; the `overhead` line, then `done`.
 /// Returns whether every count was valid.
 pub fn run<C: Counter>(c: &mut C, target: &str, formats: Formats, out: &mut dyn FnMut(&str)) -> bool {
@@ -443,35 +464,10 @@ pub fn run<C: Counter>(c: &mut C, target: &str, formats: Formats, out: &mut dyn 
     if C::COUNTS {
         emit(out, format_args!("overhead {} {}", target, empty));
     }
-    let mut ok = true;
-    ok &= batch::<I16F16, Aperture, Eig, C>(c, APERTURE, target, empty, out);
-    ok &= batch::<I8F24, Aperture, Eig, C>(c, APERTURE, target, empty, out);
-    ok &= batch::<I32F32, Aperture, Eig, C>(c, APERTURE, target, empty, out);
-    if formats.f32 {
-        ok &= batch::<f32, Aperture, Eig, C>(c, APERTURE, target, empty, out);
-    }
-    if formats.f64 {
-        ok &= batch::<f64, Aperture, Eig, C>(c, APERTURE, target, empty, out);
-    }
-    ok &= batch::<I16F16, CurvedBump, Eig, C>(c, CURVED_BUMP, target, empty, out);
-    ok &= batch::<I8F24, CurvedBump, Eig, C>(c, CURVED_BUMP, target, empty, out);
-    ok &= batch::<I32F32, CurvedBump, Eig, C>(c, CURVED_BUMP, target, empty, out);
-    if formats.f32 {
-        ok &= batch::<f32, CurvedBump, Eig, C>(c, CURVED_BUMP, target, empty, out);
-    }
-    if formats.f64 {
-        ok &= batch::<f64, CurvedBump, Eig, C>(c, CURVED_BUMP, target, empty, out);
-    }
+    let mut ok = every_format::<Aperture, Eig, C>(c, APERTURE, target, empty, formats, out);
+    ok &= every_format::<CurvedBump, Eig, C>(c, CURVED_BUMP, target, empty, formats, out);
     // The exact eigenvectors: the mode that meets 1 degree on the scene corpus.
-    ok &= batch::<I16F16, CurvedBump, Exact, C>(c, CURVED_BUMP_EXACT, target, empty, out);
-    ok &= batch::<I8F24, CurvedBump, Exact, C>(c, CURVED_BUMP_EXACT, target, empty, out);
-    ok &= batch::<I32F32, CurvedBump, Exact, C>(c, CURVED_BUMP_EXACT, target, empty, out);
-    if formats.f32 {
-        ok &= batch::<f32, CurvedBump, Exact, C>(c, CURVED_BUMP_EXACT, target, empty, out);
-    }
-    if formats.f64 {
-        ok &= batch::<f64, CurvedBump, Exact, C>(c, CURVED_BUMP_EXACT, target, empty, out);
-    }
+    ok &= every_format::<CurvedBump, Exact, C>(c, CURVED_BUMP_EXACT, target, empty, formats, out);
     out("done\n");
     ok
 }
