@@ -455,12 +455,13 @@ fn export_format(frags: &[FragmentF64], effects: EffectSet, table: usize, format
         table: usize,
         format: Format,
     ) -> Result<Exported, String> {
-        Ok(Exported {
-            export: export_in::<S>(frags, effects, table, format)?,
-            word_bits: S::WORD_BITS,
-            frac: S::FRAC,
-            constants: table_constants_in::<S>(table),
-        })
+        let export = footprint_core::with_effects!(effects, E => match table {
+            16 => export_with::<S, E, 16>(frags, format),
+            32 => export_with::<S, E, 32>(frags, format),
+            64 => export_with::<S, E, 64>(frags, format),
+            _ => export_with::<S, E, 10>(frags, format),
+        })?;
+        Ok(Exported { export, word_bits: S::WORD_BITS, frac: S::FRAC, constants: table_constants_in::<S>(table) })
     }
     match format {
         Format::I16f16 => export::<fixed::types::I16F16>(frags, effects, table, format),
@@ -470,20 +471,6 @@ fn export_format(frags: &[FragmentF64], effects: EffectSet, table: usize, format
         Format::I1f15 => export::<fixed::types::I1F15>(frags, effects, table, format),
         f => Err(format!("format {}: vectors and traces need a fixed-point format (raw bits)", f.name())),
     }
-}
-
-fn export_in<S: RawWord>(
-    frags: &[FragmentF64],
-    effects: EffectSet,
-    table: usize,
-    format: Format,
-) -> Result<Export, String> {
-    footprint_core::with_effects!(effects, E => match table {
-        16 => export_with::<S, E, 16>(frags, format),
-        32 => export_with::<S, E, 32>(frags, format),
-        64 => export_with::<S, E, 64>(frags, format),
-        _ => export_with::<S, E, 10>(frags, format),
-    })
 }
 
 fn export_with<S: RawWord, E: Effects, const T: usize>(
