@@ -2,7 +2,7 @@
 //! coordinates at neighbouring sub-pixel positions. Without bump: step 4 deliberately drops
 //! the bump's own curvature.
 
-use crate::support::fragments;
+use crate::support::{config, fragments};
 use footprint_core::{Curved, EffectSet, Exact};
 use footprint_sim::convert::{self, HostScalar};
 use footprint_sim::formats::Format;
@@ -39,7 +39,7 @@ fn d_matches_finite_differences(format: Format) {
     // times the projection's condition.
     let Some(bounds) = footprint_sim::bounds::bounds(format) else { return };
     let tol = (2.0 * bounds.axes_rel).max(1e-5);
-    let config = crate::support::config(200);
+    let config = config(200);
     let effects = EffectSet { curvature: true, bump: false, rotation: false };
     proptest!(config, |(f in fragments(effects))| {
         let (face, d) = footprint_sim::with_format!(format, S => core_d::<S>(&f));

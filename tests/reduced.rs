@@ -3,7 +3,7 @@
 //! compile time change nothing but the work done. I1F15 cannot hold the identity's 1.0, so
 //! its rotation is not neutral and is left out of its comparison.
 
-use crate::support::fragments;
+use crate::support::{config, fragments};
 use footprint_core::math::Block;
 use footprint_core::{Aperture, EffectSet, Exact, Fragment, Table, With};
 use footprint_sim::convert::{self, HostScalar};
@@ -39,7 +39,7 @@ fn neutral<S: HostScalar>(f: &FragmentF64, rotation: bool) -> bool {
 }
 
 fn reduced_pipeline_is_bit_identical(format: Format) {
-    let config = crate::support::config(200);
+    let config = config(200);
     let rotation = format != Format::I1f15;
     proptest!(config, |(f in fragments(EffectSet::default()))| {
         let same = footprint_sim::with_format!(format, S => neutral::<S>(&f, rotation));

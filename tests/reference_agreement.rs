@@ -10,31 +10,18 @@ use footprint_sim::fragment::{FootprintF64, FragmentF64};
 use footprint_sim::reference;
 use proptest::prelude::*;
 
-/// The cosine of the angle between the view ray and the reference's perturbed normal.
-fn view_cosine(f: &FragmentF64) -> f64 {
-    let n = match f.bump {
-        Some(bump) => {
-            let (e1, e2, _) = reference::local_frame(f.n, bump.h);
-            reference::perturbed_normal(f.n, e1, e2, bump.b)
-        }
-        None => f.n,
-    };
-    f.v.normalize().dot(n.normalize())
-}
-
 /// Whether the reference sits so close to `flag`'s threshold that the format's bounds allow
 /// either decision (anisotropy at max_aniso, lod at log2 face_size, a face tie at an edge:
 /// the core ties when the two largest components of its rounded ray are equal; backfacing
 /// within 64 units of resolution of grazing, the margin of the grazing test in stability.rs).
 fn marginal(flag: Flags, f: &FragmentF64, r: &FootprintF64, b: &Bounds, format: Format) -> bool {
-    let texels = f.face_size as f64 / 2.0;
     if flag == Flags::BACKFACING {
-        view_cosine(f).abs() <= 64.0 * format.resolution()
+        // The cosine of the angle between the view ray and the reference's perturbed normal.
+        f.v.normalize().dot(reference::surface(f).n.normalize()).abs() <= 64.0 * format.resolution()
     } else if flag == Flags::FACE_TIE {
         1.0 - r.uv[0].abs().max(r.uv[1].abs()) <= b.uv_abs
     } else if flag == Flags::ANISO_CLAMPED {
-        let ratio = (r.axes[0] * texels).max(1.0) / (r.axes[1] * texels).max(1.0);
-        (ratio / f.max_aniso as f64 - 1.0).abs() <= 4.0 * b.axes_rel
+        (support::axis_ratio(f, r) / f.max_aniso as f64 - 1.0).abs() <= 4.0 * b.axes_rel
     } else if flag == Flags::LOD_CLAMPED {
         (r.lod - f.face_size.trailing_zeros() as f64).abs() <= b.lod_abs + 4.0 * b.axes_rel
     } else {

@@ -164,10 +164,8 @@ fn thin_and_wide(format: Format) {
         // N = 16 iff the axis ratio exceeds 8 (N is the next power of two, at most 16): near
         // 8 the format's axes bound allows either (f32fast has none: its square root and
         // reciprocal err by up to 12.5 %).
-        let texels = f.face_size as f64 / 2.0;
-        let ratio = (r.axes[0] * texels).max(1.0) / (r.axes[1] * texels).max(1.0);
         let tolerance = bounds(format).map_or(0.25, |b| 4.0 * b.axes_rel);
-        if (ratio / (f.max_aniso as f64 / 2.0) - 1.0).abs() > tolerance {
+        if (support::axis_ratio(&f, &r) / (f.max_aniso as f64 / 2.0) - 1.0).abs() > tolerance {
             prop_assert_eq!(fp.probes == 16, r.probes == 16, "N = 16 differs: {:?} vs {:?}", fp, r);
         }
         within_bounds(&f, &fp, format)?;

@@ -33,6 +33,12 @@ pub fn config(cases: u32) -> ProptestConfig {
     }
 }
 
+/// A footprint's axis ratio in texels, each axis at least one texel (what N follows).
+pub fn axis_ratio(f: &FragmentF64, fp: &FootprintF64) -> f64 {
+    let texels = f.face_size as f64 / 2.0;
+    (fp.axes[0] * texels).max(1.0) / (fp.axes[1] * texels).max(1.0)
+}
+
 /// The core in `format` with exact eigenvectors and the effects the fragment calls for.
 pub fn core(f: &FragmentF64, format: Format) -> FootprintF64 {
     formats::evaluate(f, formats::effects_of(f), format, TableMode::Exact)

@@ -182,24 +182,45 @@ fn degenerate(face_size: u32) -> FootprintF64 {
     }
 }
 
+/// Steps 1-2 of a fragment: the normal the ray reflects off and what the bump adds.
+#[derive(Clone, Copy, Debug)]
+pub struct Surface {
+    /// n_mod with a bump, n_I without.
+    pub n: DVec3,
+    /// The bump columns |n_I| e1, |n_I| e2 (zero without a bump).
+    pub bump_columns: [DVec3; 2],
+    /// The roughness factor B (zero without a bump).
+    pub rough: [f64; 3],
+    /// The local frame fell back to an axis (h parallel to n).
+    pub frame_fallback: bool,
+}
+
+/// Steps 1-2: the local frame and the perturbed normal, when the fragment has a bump.
+pub fn surface(frag: &FragmentF64) -> Surface {
+    match frag.bump {
+        Some(bump) => {
+            let (e1, e2, frame_fallback) = local_frame(frag.n, bump.h);
+            let len_n = frag.n.length();
+            Surface {
+                n: perturbed_normal(frag.n, e1, e2, bump.b),
+                bump_columns: [len_n * e1, len_n * e2],
+                rough: bump.rough,
+                frame_fallback,
+            }
+        }
+        None => Surface { n: frag.n, bump_columns: [DVec3::ZERO; 2], rough: [0.0; 3], frame_fallback: false },
+    }
+}
+
 /// The whole pipeline of method.md section 2 (steps 1-10, exact eigenvectors) with the
 /// guards and flags of 2b.
 pub fn footprint(frag: &FragmentF64) -> FootprintF64 {
     let mut flags = Flags::NONE;
-    let len_n = frag.n.length();
-    if len_n == 0.0 {
+    if frag.n.length() == 0.0 {
         return degenerate(frag.face_size);
     }
-    // Steps 1-2; `w` are the bump columns |n_I| e1, |n_I| e2 and `rough` the factor B.
-    let (n, w, rough) = match frag.bump {
-        Some(bump) => {
-            let (e1, e2, fallback) = local_frame(frag.n, bump.h);
-            flags.raise_if(fallback, Flags::FRAME_FALLBACK);
-            let n_mod = perturbed_normal(frag.n, e1, e2, bump.b);
-            (n_mod, [len_n * e1, len_n * e2], bump.rough)
-        }
-        None => (frag.n, [DVec3::ZERO; 2], [0.0; 3]),
-    };
+    let Surface { n, bump_columns: w, rough, frame_fallback } = surface(frag);
+    flags.raise_if(frame_fallback, Flags::FRAME_FALLBACK);
     let v = frag.v;
     let mut r = reflect(v, n);
     if r == DVec3::ZERO {
