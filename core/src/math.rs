@@ -4,8 +4,9 @@
 //! A [`Block`] is `N` mantissas sharing one power-of-two exponent: value `m_i * 2^exp`.
 //! Normalised, its largest mantissa lies in [1/2, 1) or [-1, -1/2) (the two's-complement
 //! leading bit, [`Scalar::wide_lead`]), or all are zero and `exp = 0` (method.md 2b, applied
-//! at every stage boundary; decision 36: normalising a normalised block changes no bit). A [`Term`] is an exact wide value with
-//! an exponent. Rules, the same in every format and in RTL:
+//! at every stage boundary; decision 36: normalising a normalised block changes no bit).
+//! A [`Term`] is an exact wide value with an exponent. Rules, the same in every format and
+//! in RTL:
 //! - products of mantissas are exact (wide); a factor 2 is an exponent increment;
 //! - terms of a sum are aligned to the largest exponent among the nonzero terms by an
 //!   arithmetic (floor) shift of the wide values, then added exactly (saturating);
@@ -191,8 +192,9 @@ pub fn term_to_plain<S: Scalar>(t: Term<S>, flags: &mut Flags) -> S {
 
 /// `a / b`, normalised: the numerator is first shifted into [1/4, 1/2) or [-1/2, -1/4)
 /// (exact, or floor when it was larger), the divisor is a normalised mantissa, so the
-/// quotient, truncated toward zero, lies in [1/4, 1) or [-1, -1/4] in every format. A zero divisor gives the
-/// numerator's saturated sign (0 for 0/0) and raises `div_guard` (method.md 2b).
+/// quotient, truncated toward zero, lies in [1/4, 1) or [-1, -1/4] in every format. A zero
+/// divisor gives the numerator's saturated sign (0 for 0/0) and raises `div_guard`
+/// (method.md 2b).
 pub fn div<S: Scalar>(a: Term<S>, b: &Real<S>, flags: &mut Flags) -> Real<S> {
     let Some(top) = S::wide_lead(a.wide) else {
         if b.is_zero() {
