@@ -50,6 +50,17 @@ impl<S: Scalar, const N: usize> Block<S, N> {
         Block { mantissa, exp: 0 }
     }
 
+    /// A block of value `mantissa[i] * 2^exp`, not yet normalised (the constructor for hosts
+    /// and firmware: a format whose values carry their own exponent applies it).
+    pub fn from_parts(mantissa: [S; N], exp: i32) -> Self {
+        Block { mantissa, exp }
+    }
+
+    /// The block's power-of-two exponent (0 for formats that carry none).
+    pub fn exponent(&self) -> i32 {
+        self.exp
+    }
+
     /// Whether every mantissa is zero.
     pub fn is_zero(&self) -> bool {
         self.mantissa.iter().all(|m| *m == S::ZERO)
