@@ -52,6 +52,9 @@ macro_rules! host_fixed {
             fixed::$fixed<Frac>: Fixed + Scalar,
         {
             fn from_f64(x: f64) -> (Self, bool) {
+                if x.is_nan() {
+                    return (Self::ZERO, true);
+                }
                 match Self::checked_from_num(x) {
                     Some(v) => (v, false),
                     None => (Self::saturating_from_num(x), true),
@@ -65,35 +68,24 @@ macro_rules! host_fixed {
 }
 host_fixed!(FixedI16: LeEqU16, FixedI32: LeEqU32, FixedI64: LeEqU64);
 
-/// An f64 vector as a normalised block (all zero: exponent 0).
+/// An f64 vector as a normalised block (all zero: exponent 0). Any finite input converts:
+/// the exponent comes from the bits (`frexp`, subnormals included) and the rescale by
+/// `scalbn` is exact, so a subnormal, a value near f64::MAX and mixed magnitudes in one
+/// vector all give the block the value has; what the format cannot hold saturates.
 pub fn block<S: HostScalar, const N: usize>(x: [f64; N], flags: &mut Flags) -> Block<S, N> {
     let top = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if top == 0.0 || !top.is_finite() {
-        return Block { mantissa: x.map(|v| S::from_f64(v).0), exp: 0 };
+        return Block::from_parts(x.map(|v| S::from_f64(v).0), 0);
     }
-    let exp = frexp_exponent(top);
+    let exp = libm::frexp(top).1;
     let mantissa = x.map(|v| {
-        let (m, sat) = S::from_f64(v * 2f64.powi(-exp));
+        let (m, sat) = S::from_f64(libm::scalbn(v, -exp));
         flags.raise_if(sat, Flags::SATURATED);
         m
     });
-    Block { mantissa, exp }
+    Block::from_parts(mantissa, exp)
 }
 
-/// The exponent e with `top = m 2^e`, m in [1/2, 1).
-fn frexp_exponent(top: f64) -> i32 {
-    let mut e = top.log2().floor() as i32 + 1;
-    // Correct the rounding of log2 at powers of two.
-    while top * 2f64.powi(-e) >= 1.0 {
-        e += 1;
-    }
-    while top * 2f64.powi(-e) < 0.5 {
-        e -= 1;
-    }
-    e
-}
-
-/// A block's values as f64.
 /// A block's values as f64; a value beyond f64's range becomes +-f64::MAX (the core has
 /// flagged `saturated` wherever that can happen in its plain outputs).
 pub fn values<S: HostScalar, const N: usize>(b: &Block<S, N>) -> [f64; N] {
