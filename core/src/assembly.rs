@@ -5,7 +5,7 @@ use crate::cube;
 use crate::face::Face;
 use crate::flags::Flags;
 use crate::math::{self, Block, Real, Term};
-use crate::scalar::Scalar;
+use crate::scalar::{Exponent, Scalar};
 
 /// The parameters footprint assembly needs.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -22,8 +22,8 @@ pub struct Assembly<S> {
 
 /// The semi-axes in level-0 texels: `L = lambda face_size / 2` (exact: an exponent change).
 pub fn texels<S: Scalar>(axes: &Block<S, 2>, face_size_log2: u32) -> [Real<S>; 2] {
-    let exp = axes.exp.saturating_add(face_size_log2 as i32 - 1);
-    [Block { mantissa: [axes.mantissa[0]], exp }, Block { mantissa: [axes.mantissa[1]], exp }]
+    let l = axes.scaled(face_size_log2 as i32 - 1);
+    [Block { mantissa: [l.mantissa[0]], exp: l.exp }, Block { mantissa: [l.mantissa[1]], exp: l.exp }]
 }
 
 /// The larger of two reals (exact comparison).
@@ -54,17 +54,17 @@ pub fn probe_count_log2<S: Scalar>(l: &[Real<S>; 2], max_aniso_log2: u32, flags:
 /// clamped to log2(face_size) (`lod_clamped` above). The integer part comes from the block
 /// exponent (the leading one), the fraction from [`Scalar::log2`].
 pub fn level_of_detail<S: Scalar>(l: &[Real<S>; 2], max_aniso_log2: u32, face_size_log2: u32, flags: &mut Flags) -> S {
-    let minor = Block { mantissa: l[1].mantissa, exp: l[1].exp };
-    let major = Block { mantissa: l[0].mantissa, exp: l[0].exp.saturating_sub(max_aniso_log2 as i32) };
+    let minor = l[1];
+    let major = l[0].scaled(-(max_aniso_log2 as i32));
     // The axes share one exponent: renormalise (exact) so the mantissa lies in [1/2, 1).
     let arg = max_real(minor, major).normalised(flags);
     let one = math::int_real::<S>(1);
     if math::cmp_reals(&arg, &one).is_le() {
         return S::ZERO;
     }
-    // arg = m 2^exp with m in [1/2, 1): log2 arg = (exp - 1) + log2(2m).
-    let integer = math::int_real::<S>(arg.exp.saturating_sub(1));
-    let lod = math::sum(&[integer.term(0), Term { wide: S::widen(S::log2(arg.m())), exp: 0 }], flags);
+    // arg = m 2^exp with m in [1/2, 1): log2 arg = exp + log2 m (floats: exp = 0, m = arg).
+    let integer = math::int_real::<S>(arg.exponent());
+    let lod = math::sum(&[integer.term(0), Term::of(S::log2(arg.m()))], flags);
     let top = math::int_real::<S>(face_size_log2 as i32).term(0);
     if math::cmp_terms(lod, top).is_gt() {
         flags.insert(Flags::LOD_CLAMPED);
@@ -84,8 +84,10 @@ pub fn assemble<S: Scalar>(
     let l = texels(axes, face_size_log2);
     let probes_log2 = probe_count_log2(&l, max_aniso_log2, flags);
     let lod = level_of_detail(&l, max_aniso_log2, face_size_log2, flags);
-    let exp = axes.exp.saturating_sub(probes_log2 as i32);
-    let step = core::array::from_fn(|i| math::term_to_plain(math::product(axes.mantissa[0], exp, major[i], 0), flags));
+    let step = core::array::from_fn(|i| {
+        let t = math::product(axes.mantissa[0], axes.exp, major[i], S::Exp::ZERO).scaled(-(probes_log2 as i32));
+        math::term_to_plain(t, flags)
+    });
     Assembly { probes: 1 << probes_log2, probes_log2, lod, step }
 }
 
@@ -119,15 +121,12 @@ impl<S: Scalar> Iterator for Probes<S> {
         self.next += 1;
         let mut flags = Flags::NONE;
         let uv: [S; 2] = core::array::from_fn(|i| {
-            let shifted = math::product(offset.m(), offset.exp, self.step[i], 0);
-            math::term_to_plain(
-                math::sum(&[Term { wide: S::widen(self.uv[i]), exp: 0 }, shifted], &mut flags),
-                &mut flags,
-            )
+            let shifted = math::product(offset.m(), offset.exp, self.step[i], S::Exp::ZERO);
+            math::term_to_plain(math::sum(&[Term::of(self.uv[i]), shifted], &mut flags), &mut flags)
         });
         let one = math::int_real::<S>(1);
         let inside = uv.iter().all(|c| {
-            let t = Term { wide: S::widen(*c), exp: 0 };
+            let t = Term::of(*c);
             math::cmp_terms(t, one.term(0)).is_le() && math::cmp_terms(t, one.term(0).neg()).is_ge()
         });
         if inside {

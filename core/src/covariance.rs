@@ -9,7 +9,7 @@ pub type Factor<S> = Block<S, 8>;
 
 /// The bump part of F's input: the projected bump derivatives and the scaled roughness.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BumpColumns<S> {
+pub struct BumpColumns<S: Scalar> {
     /// `M e1` and `M e2`: J (dv_r/dn) e_j, the columns of M [e1 e2].
     pub m_e: [Block<S, 2>; 2],
     /// `|n_I| (d1, d2, d3)`: the roughness factor B scaled by |n_I| (E = |n_I| [e1 e2]).
@@ -45,7 +45,7 @@ pub fn footprint_factor<S: Scalar>(
 pub type Covariance<S> = [Term<S>; 3];
 
 /// `sum_j c_j c_j^T` of two columns `c_j = (u_j, v_j)` of F, exact.
-fn outer<S: Scalar>(cols: [(S, S); 2], exp: i32, flags: &mut Flags) -> Covariance<S> {
+fn outer<S: Scalar>(cols: [(S, S); 2], exp: S::Exp, flags: &mut Flags) -> Covariance<S> {
     let [(u0, v0), (u1, v1)] = cols;
     let mut entry = |a0: S, b0: S, a1: S, b1: S| {
         math::sum(&[math::product(a0, exp, b0, exp), math::product(a1, exp, b1, exp)], flags)

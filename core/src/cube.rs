@@ -3,11 +3,11 @@
 use crate::face::{Face, FaceAxes};
 use crate::flags::Flags;
 use crate::math::{self, Block, Real, Term, Vec3};
-use crate::scalar::Scalar;
+use crate::scalar::{Exponent, Scalar};
 
 /// The centre ray's face and coordinates.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FaceSample<S> {
+pub struct FaceSample<S: Scalar> {
     /// The face.
     pub face: Face,
     /// `(u, v) = (sc, tc) / |ma|`, plain, in [-1, 1].
@@ -72,7 +72,7 @@ pub fn select_face<S: Scalar>(r: &Vec3<S>, flags: &mut Flags) -> FaceSample<S> {
 /// The face Jacobian of eq. 6 as `J = (1/|r_m|) J0`: row u of J0 is `s_i e_i - sgn(r_m) u
 /// e_m`, row v `s_j e_j - sgn(r_m) v e_m` (since `r_i / r_m = sgn(r_m) s_i u`).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FaceJacobian<S> {
+pub struct FaceJacobian<S: Scalar> {
     /// The face, whose table gives i, j, m and the signs.
     pub face: Face,
     /// The major-axis coefficients `-sgn(r_m) u` and `-sgn(r_m) v` (plain).
@@ -107,7 +107,7 @@ pub fn face_jacobian<S: Scalar>(sample: &FaceSample<S>, flags: &mut Flags) -> Fa
 pub fn project<S: Scalar>(jac: &FaceJacobian<S>, x: &Vec3<S>, flags: &mut Flags) -> Block<S, 2> {
     let FaceAxes { major, s_axis, s_sign, t_axis, t_sign } = jac.face.axes();
     let row = |axis: usize, sign: i8, coeff: S, flags: &mut Flags| {
-        math::sum(&[signed(x, axis, sign), math::product(coeff, 0, x.at(major), x.exp)], flags)
+        math::sum(&[signed(x, axis, sign), math::product(coeff, S::Exp::ZERO, x.at(major), x.exp)], flags)
     };
     let j0x = math::normalise(
         [row(s_axis, s_sign, jac.major_coeff[0], flags), row(t_axis, t_sign, jac.major_coeff[1], flags)],
@@ -122,7 +122,7 @@ pub fn direction<S: Scalar>(face: Face, uv: [S; 2], flags: &mut Flags) -> Vec3<S
     let FaceAxes { major, s_axis, s_sign, t_sign, .. } = face.axes();
     let one = math::int_real::<S>(if face.is_negative() { -1 } else { 1 });
     let coord = |x: S, sign: i8| {
-        let t = Term { wide: S::widen(x), exp: 0 };
+        let t = Term::of(x);
         if sign < 0 {
             t.neg()
         } else {

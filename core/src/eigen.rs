@@ -2,12 +2,12 @@
 
 use crate::flags::Flags;
 use crate::math::{self, Block, Real, Vec3};
-use crate::scalar::Scalar;
+use crate::scalar::{Exponent, Scalar};
 use crate::table::TableConstants;
 
 /// Eigenvalues (squared semi-axes) and the major unit vector.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Eigen<S> {
+pub struct Eigen<S: Scalar> {
     /// lambda1^2 = (a + c + q)/2.
     pub lambda1_sq: Real<S>,
     /// lambda2^2 = min(lambda1^2, max(0, det K / lambda1^2)).
@@ -18,7 +18,7 @@ pub struct Eigen<S> {
 
 /// The quantities of K the eigenvectors are read from.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Shape<S> {
+pub struct Shape<S: Scalar> {
     /// b of K (with K's exponent).
     pub b: Real<S>,
     /// c - a, exact.
@@ -47,29 +47,37 @@ pub type DefaultTable = Table<10>;
 pub struct Exact;
 
 /// The table index j of |alpha|: the number of k with `|2b| cos(2 g_k) > |c - a| sin(2 g_k)`,
-/// products exact, a tie going to the lower entry.
+/// products exact, a tie going to the lower entry. The split constants are monotone in k
+/// (cos falling, sin rising, and rounding to nearest keeps that), so the k that pass form a
+/// prefix and a binary search finds j in `ceil(log2 T)` exact comparisons.
 pub fn table_index<S: Scalar, const T: usize>(shape: &Shape<S>) -> usize {
     let consts = TableConstants::<T>::VALUES;
     // |x| c for a mantissa x with its exponent and a positive constant c: exact.
     let magnitude_times = |r: &Real<S>, extra_exp: i32, c: S| {
-        let t = math::product(r.m(), r.exp.saturating_add(extra_exp), c, 0);
+        let t = math::product(r.m(), r.exp, c, S::Exp::ZERO).scaled(extra_exp);
         if r.m() < S::ZERO {
             t.neg()
         } else {
             t
         }
     };
-    let mut j = 0;
-    for k in 0..T - 1 {
-        let cos = S::from_q62(consts.split_cos[k]);
-        let sin = S::from_q62(consts.split_sin[k]);
-        let left = magnitude_times(&shape.b, 1, cos);
-        let right = magnitude_times(&shape.c_minus_a, 0, sin);
-        if math::cmp_terms(left, right).is_gt() {
-            j += 1;
+    // k < T - 1 by the search below (`get` keeps the proof of that out of the panic path).
+    let passes = |k: usize| {
+        let cos = S::from_q62(consts.split_cos.get(k).copied().unwrap_or(0));
+        let sin = S::from_q62(consts.split_sin.get(k).copied().unwrap_or(0));
+        math::cmp_terms(magnitude_times(&shape.b, 1, cos), magnitude_times(&shape.c_minus_a, 0, sin)).is_gt()
+    };
+    // j lies in [lo, hi]: every k < lo passes, every k >= hi fails.
+    let (mut lo, mut hi) = (0, T - 1);
+    while lo < hi {
+        let mid = (lo + hi) / 2;
+        if passes(mid) {
+            lo = mid + 1;
+        } else {
+            hi = mid;
         }
     }
-    j
+    lo
 }
 
 impl<const T: usize> Eigenvectors for Table<T> {

@@ -6,7 +6,7 @@ use crate::scalar::Scalar;
 
 /// The frame `e1 = (h x n)/|h x n|`, `e2 = n x e1` of a unit normal n, and |n_I|.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Frame<S> {
+pub struct Frame<S: Scalar> {
     /// e1, perpendicular to the plane of n and h ("east"); a unit vector.
     pub e1: Vec3<S>,
     /// e2 = n x e1, in the plane of n and h ("north"); a unit vector.
@@ -56,7 +56,7 @@ pub fn fallback_direction<S: Scalar>(n: &Vec3<S>) -> Vec3<S> {
     let half = S::from_q62(1 << 61);
     let mut mantissa = [S::ZERO; 3];
     mantissa[axis] = half;
-    Block { mantissa, exp: 1 }
+    Block::from_parts(mantissa, 1)
 }
 
 /// Step 1 (Appendix A): `e1 = (h x n)/|h x n|`, `e2 = n x e1 / |n|` and `|n_I|`, for a

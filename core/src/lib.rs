@@ -32,7 +32,7 @@ pub use eigen::{DefaultTable, Exact, Table};
 pub use face::Face;
 pub use flags::Flags;
 pub use pipeline::{footprint, trace, Footprint, Fragment};
-pub use scalar::{F32Fast, Scalar};
+pub use scalar::{Exponent, F32Fast, Implicit, Scalar};
 
 /// The fixed format the RTL implements first: 16 integer and 16 fraction bits (block
 /// mantissas in [1/2, 1) fit a 17-bit signed multiplier).

@@ -2,6 +2,9 @@
 //! computes (glam's `math.rs` lesson), so tests exercise what ships.
 //!
 //! A [`Block`] is `N` mantissas sharing one power-of-two exponent: value `m_i * 2^exp`.
+//! Only fixed point carries the exponent; a float's values carry their own ([`Implicit`]
+//! exponent), so for floats every block is its plain values, normalising is the identity and
+//! each operation below is the plain float operation (decision 37).
 //! Normalised, its largest mantissa lies in [1/2, 1) or [-1, -1/2) (the two's-complement
 //! leading bit, [`Scalar::wide_lead`]), or all are zero and `exp = 0` (method.md 2b, applied
 //! at every stage boundary; decision 36: normalising a normalised block changes no bit).
@@ -15,16 +18,19 @@
 //! - a divisor of zero gives the numerator's saturated sign (0 for 0/0) and `div_guard`.
 
 use crate::flags::Flags;
-use crate::scalar::Scalar;
+use crate::scalar::{Exponent, Scalar};
 use core::cmp::Ordering;
+
+#[cfg(doc)]
+use crate::scalar::Implicit;
 
 /// `N` mantissas with one shared exponent: value `mantissa[i] * 2^exp`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Block<S, const N: usize> {
+pub struct Block<S: Scalar, const N: usize> {
     /// The mantissas.
     pub mantissa: [S; N],
-    /// The shared power-of-two exponent.
-    pub exp: i32,
+    /// The shared power-of-two exponent (nothing, for floats).
+    pub exp: S::Exp,
 }
 
 /// One real number with its own exponent.
@@ -37,28 +43,39 @@ pub type Vec3<S> = Block<S, 3>;
 pub struct Term<S: Scalar> {
     /// The wide value.
     pub wide: S::Wide,
-    /// Its exponent.
-    pub exp: i32,
+    /// Its exponent (nothing, for floats).
+    pub exp: S::Exp,
 }
 
 impl<S: Scalar, const N: usize> Block<S, N> {
     /// All zero.
-    pub const ZERO: Self = Block { mantissa: [S::ZERO; N], exp: 0 };
+    pub const ZERO: Self = Block { mantissa: [S::ZERO; N], exp: S::Exp::ZERO };
 
     /// A block of plain values (exponent 0), not yet normalised.
     pub const fn plain(mantissa: [S; N]) -> Self {
-        Block { mantissa, exp: 0 }
+        Block { mantissa, exp: S::Exp::ZERO }
     }
 
     /// A block of value `mantissa[i] * 2^exp`, not yet normalised (the constructor for hosts
-    /// and firmware: a format whose values carry their own exponent applies it).
+    /// and firmware). A format whose values carry their own exponent applies it to each
+    /// mantissa (exact unless it leaves the format's range).
     pub fn from_parts(mantissa: [S; N], exp: i32) -> Self {
-        Block { mantissa, exp }
+        Block::plain(mantissa).scaled(exp)
     }
 
     /// The block's power-of-two exponent (0 for formats that carry none).
     pub fn exponent(&self) -> i32 {
-        self.exp
+        self.exp.get()
+    }
+
+    /// The block times `2^k` (exact: an exponent change, or for floats a multiply by a
+    /// power of two, exact unless it leaves the range).
+    pub fn scaled(&self, k: i32) -> Self {
+        if S::Exp::CARRIED {
+            Block { mantissa: self.mantissa, exp: self.exp.plus(k) }
+        } else {
+            Block { mantissa: self.mantissa.map(|m| S::round(S::widen(m), k).0), exp: self.exp }
+        }
     }
 
     /// Whether every mantissa is zero.
@@ -78,7 +95,11 @@ impl<S: Scalar, const N: usize> Block<S, N> {
     }
 
     /// The block renormalised (method.md 2b); exact unless a mantissa lay outside [-1, 1).
+    /// The identity for floats, which carry no exponent.
     pub fn normalised(&self, flags: &mut Flags) -> Self {
+        if !S::Exp::CARRIED {
+            return *self;
+        }
         normalise(core::array::from_fn(|i| self.term(i)), flags)
     }
 }
@@ -92,11 +113,20 @@ impl<S: Scalar> Real<S> {
 
 impl<S: Scalar> Term<S> {
     /// Zero.
-    pub const ZERO: Self = Term { wide: S::WIDE_ZERO, exp: 0 };
+    pub const ZERO: Self = Term { wide: S::WIDE_ZERO, exp: S::Exp::ZERO };
 
-    /// `self * 2^k` (exact: an exponent change).
+    /// A plain value (exponent 0) as a term, exactly.
+    pub fn of(x: S) -> Self {
+        Term { wide: S::widen(x), exp: S::Exp::ZERO }
+    }
+
+    /// `self * 2^k` (exact: an exponent change, or for floats a multiply by a power of two).
     pub fn scaled(self, k: i32) -> Self {
-        Term { wide: self.wide, exp: self.exp.saturating_add(k) }
+        if S::Exp::CARRIED {
+            Term { wide: self.wide, exp: self.exp.plus(k) }
+        } else {
+            Term { wide: S::wide_shift(self.wide, k).0, exp: self.exp }
+        }
     }
 
     /// `-self`.
@@ -111,8 +141,8 @@ impl<S: Scalar> Term<S> {
 }
 
 /// The exact product of mantissas `a * 2^ea` and `b * 2^eb`.
-pub fn product<S: Scalar>(a: S, ea: i32, b: S, eb: i32) -> Term<S> {
-    Term { wide: S::mul_wide(a, b), exp: ea.saturating_add(eb) }
+pub fn product<S: Scalar>(a: S, ea: S::Exp, b: S, eb: S::Exp) -> Term<S> {
+    Term { wide: S::mul_wide(a, b), exp: ea.add(eb) }
 }
 
 /// The exact product of `a[i]` and `b[j]`.
@@ -127,27 +157,30 @@ pub fn product_of<S: Scalar, const N: usize, const M: usize>(
 
 /// The largest exponent among the nonzero terms (0 if all are zero).
 fn common_exp<S: Scalar>(terms: &[Term<S>]) -> i32 {
-    terms.iter().filter(|t| !t.is_zero()).map(|t| t.exp).max().unwrap_or(0)
+    terms.iter().filter(|t| !t.is_zero()).map(|t| t.exp.get()).max().unwrap_or(0)
 }
 
-/// `t`'s wide value at exponent `exp >= t.exp` (floor shift).
+/// `t`'s wide value at exponent `exp >= t.exp` (floor shift; floats: the value itself).
 fn aligned<S: Scalar>(t: &Term<S>, exp: i32) -> S::Wide {
+    if !S::Exp::CARRIED {
+        return t.wide;
+    }
     if t.is_zero() {
         return S::WIDE_ZERO;
     }
-    S::wide_shift(t.wide, t.exp.saturating_sub(exp).max(-1024)).0
+    S::wide_shift(t.wide, t.exp.get().saturating_sub(exp).max(-1024)).0
 }
 
 /// The sum of `terms`, aligned to their largest exponent (floor) and added exactly.
 pub fn sum<S: Scalar>(terms: &[Term<S>], flags: &mut Flags) -> Term<S> {
-    let exp = common_exp(terms);
+    let exp = if S::Exp::CARRIED { common_exp(terms) } else { 0 };
     let mut acc = S::WIDE_ZERO;
     for t in terms {
         let (s, sat) = S::wide_add(acc, aligned(t, exp));
         flags.raise_if(sat, Flags::SATURATED);
         acc = s;
     }
-    Term { wide: acc, exp }
+    Term { wide: acc, exp: S::Exp::new(exp) }
 }
 
 /// The exact dot product `a . b` of two blocks.
@@ -158,13 +191,22 @@ pub fn dot<S: Scalar, const N: usize>(a: &Block<S, N>, b: &Block<S, N>, flags: &
         flags.raise_if(sat, Flags::SATURATED);
         acc = s;
     }
-    Term { wide: acc, exp: a.exp.saturating_add(b.exp) }
+    Term { wide: acc, exp: a.exp.add(b.exp) }
 }
 
 /// Terms normalised into one block: aligned to a common exponent, shifted so the largest
 /// lies in [1/2, 1) or [-1, -1/2), rounded once (floor, which stays in those ranges, so a
 /// normalised block renormalises to itself). All zero gives exponent 0.
 pub fn normalise<S: Scalar, const N: usize>(terms: [Term<S>; N], flags: &mut Flags) -> Block<S, N> {
+    if !S::Exp::CARRIED {
+        // Floats: the values themselves, checked for overflow once here.
+        let mantissa = terms.map(|t| {
+            let (m, sat) = S::round(t.wide, 0);
+            flags.raise_if(sat, Flags::SATURATED);
+            m
+        });
+        return Block { mantissa, exp: S::Exp::ZERO };
+    }
     let exp = common_exp(&terms);
     let wide: [S::Wide; N] = core::array::from_fn(|i| aligned(&terms[i], exp));
     let top = wide.iter().filter_map(|w| S::wide_lead(*w)).max();
@@ -177,7 +219,7 @@ pub fn normalise<S: Scalar, const N: usize>(terms: [Term<S>; N], flags: &mut Fla
         flags.raise_if(sat, Flags::SATURATED);
         m
     });
-    Block { mantissa, exp: exp.saturating_sub(shift) }
+    Block { mantissa, exp: S::Exp::new(exp.saturating_sub(shift)) }
 }
 
 /// One term normalised into a [`Real`].
@@ -188,7 +230,7 @@ pub fn real<S: Scalar>(t: Term<S>, flags: &mut Flags) -> Real<S> {
 /// The block's value `m * 2^exp` as a plain number of the format (saturating).
 pub fn to_plain<S: Scalar, const N: usize>(b: &Block<S, N>, flags: &mut Flags) -> [S; N] {
     core::array::from_fn(|i| {
-        let (m, sat) = S::round(S::widen(b.mantissa[i]), b.exp);
+        let (m, sat) = S::round(S::widen(b.mantissa[i]), b.exp.get());
         flags.raise_if(sat, Flags::SATURATED);
         m
     })
@@ -196,7 +238,7 @@ pub fn to_plain<S: Scalar, const N: usize>(b: &Block<S, N>, flags: &mut Flags) -
 
 /// A term as a plain number of the format (saturating, floor).
 pub fn term_to_plain<S: Scalar>(t: Term<S>, flags: &mut Flags) -> S {
-    let (m, sat) = S::round(t.wide, t.exp);
+    let (m, sat) = S::round(t.wide, t.exp.get());
     flags.raise_if(sat, Flags::SATURATED);
     m
 }
@@ -207,6 +249,22 @@ pub fn term_to_plain<S: Scalar>(t: Term<S>, flags: &mut Flags) -> S {
 /// divisor gives the numerator's saturated sign (0 for 0/0) and raises `div_guard`
 /// (method.md 2b).
 pub fn div<S: Scalar>(a: Term<S>, b: &Real<S>, flags: &mut Flags) -> Real<S> {
+    if !S::Exp::CARRIED {
+        return match S::div(a.wide, b.m()) {
+            Some((q, sat)) => {
+                flags.raise_if(sat, Flags::SATURATED);
+                Block::plain([q])
+            }
+            None => {
+                flags.insert(Flags::DIV_GUARD);
+                if a.is_zero() {
+                    return Real::ZERO;
+                }
+                flags.insert(Flags::SATURATED);
+                Block::plain([S::saturated(a.wide < S::WIDE_ZERO)])
+            }
+        };
+    }
     let Some(top) = S::wide_lead(a.wide) else {
         if b.is_zero() {
             flags.insert(Flags::DIV_GUARD);
@@ -216,16 +274,16 @@ pub fn div<S: Scalar>(a: Term<S>, b: &Real<S>, flags: &mut Flags) -> Real<S> {
     let shift = -(top + 2);
     let (num, sat) = S::wide_shift(a.wide, shift);
     flags.raise_if(sat, Flags::SATURATED);
-    let exp = a.exp.saturating_sub(shift).saturating_sub(b.exp);
+    let exp = a.exp.get().saturating_sub(shift).saturating_sub(b.exp.get());
     match S::div(num, b.m()) {
         Some((q, sat)) => {
             flags.raise_if(sat, Flags::SATURATED);
-            Block { mantissa: [q], exp }.normalised(flags)
+            Block { mantissa: [q], exp: S::Exp::new(exp) }.normalised(flags)
         }
         None => {
             flags.insert(Flags::DIV_GUARD);
             flags.insert(Flags::SATURATED);
-            Block { mantissa: [S::saturated(a.wide < S::WIDE_ZERO)], exp: 0 }
+            Block::plain([S::saturated(a.wide < S::WIDE_ZERO)])
         }
     }
 }
@@ -233,24 +291,32 @@ pub fn div<S: Scalar>(a: Term<S>, b: &Real<S>, flags: &mut Flags) -> Real<S> {
 /// `sqrt(t)` of a nonnegative term (floor; a negative one gives 0), normalised. An odd
 /// exponent is made even by doubling the wide value first (exact).
 pub fn sqrt_term<S: Scalar>(t: Term<S>, flags: &mut Flags) -> Real<S> {
+    if !S::Exp::CARRIED {
+        let (root, sat) = S::sqrt(t.wide);
+        flags.raise_if(sat, Flags::SATURATED);
+        return Block::plain([root]);
+    }
     // Bring the wide value into [1/8, 1) with an even exponent, so that its floor root
     // lies in [1/2^1.5, 1) and keeps full precision in every format.
     let Some(top) = S::wide_lead(t.wide) else {
         return Real::ZERO;
     };
     let mut shift = -(top + 1);
-    if (t.exp.saturating_sub(shift)) % 2 != 0 {
+    if (t.exp.get().saturating_sub(shift)) % 2 != 0 {
         shift -= 1;
     }
     let (wide, sat) = S::wide_shift(t.wide, shift);
     flags.raise_if(sat, Flags::SATURATED);
     let (root, sat) = S::sqrt(wide);
     flags.raise_if(sat, Flags::SATURATED);
-    Block { mantissa: [root], exp: t.exp.saturating_sub(shift) / 2 }.normalised(flags)
+    Block { mantissa: [root], exp: S::Exp::new(t.exp.get().saturating_sub(shift) / 2) }.normalised(flags)
 }
 
 /// Exact comparison of two terms' values.
 pub fn cmp_terms<S: Scalar>(a: Term<S>, b: Term<S>) -> Ordering {
+    if !S::Exp::CARRIED {
+        return a.wide.partial_cmp(&b.wide).unwrap_or(Ordering::Equal);
+    }
     let sign = |t: &Term<S>| {
         if t.wide > S::WIDE_ZERO {
             1
@@ -270,9 +336,9 @@ pub fn cmp_terms<S: Scalar>(a: Term<S>, b: Term<S>) -> Ordering {
         ma.cmp(&mb)
     } else {
         // Equal leading bits: shifting the larger exponent down to the smaller is exact.
-        let exp = a.exp.min(b.exp);
-        let wa = S::wide_shift(a.wide, a.exp.saturating_sub(exp)).0;
-        let wb = S::wide_shift(b.wide, b.exp.saturating_sub(exp)).0;
+        let exp = a.exp.get().min(b.exp.get());
+        let wa = S::wide_shift(a.wide, a.exp.get().saturating_sub(exp)).0;
+        let wb = S::wide_shift(b.wide, b.exp.get().saturating_sub(exp)).0;
         let (wa, wb) = if sa < 0 { (S::wide_neg(wa), S::wide_neg(wb)) } else { (wa, wb) };
         wa.partial_cmp(&wb).unwrap_or(Ordering::Equal)
     };
@@ -287,7 +353,7 @@ impl<S: Scalar> Term<S> {
     /// The value's leading bit (meaningful for nonzero terms): for one sign it orders the
     /// magnitudes, as `floor(log2 |value|)` would.
     fn lead_at(&self) -> i32 {
-        S::wide_lead(self.wide).unwrap_or(i32::MIN / 2).saturating_add(self.exp)
+        S::wide_lead(self.wide).unwrap_or(i32::MIN / 2).saturating_add(self.exp.get())
     }
 }
 
@@ -304,5 +370,5 @@ pub fn int_real<S: Scalar>(i: i32) -> Real<S> {
     }
     let bits = 32 - i.unsigned_abs().leading_zeros();
     let q62 = (i as i64) << (62 - bits);
-    Block { mantissa: [S::from_q62(q62)], exp: bits as i32 }
+    Block::from_parts([S::from_q62(q62)], bits as i32)
 }

@@ -19,7 +19,7 @@ use crate::scalar::Scalar;
 /// accepted. Fields of effects the pipeline lacks are ignored. `face_size_log2` and
 /// `max_aniso_log2` are taken as at most 30 and 16.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Fragment<S> {
+pub struct Fragment<S: Scalar> {
     /// View ray v.
     pub v: Vec3<S>,
     /// dv/dx.
@@ -50,7 +50,7 @@ pub struct Fragment<S> {
 
 /// A pipeline's result (method.md steps 5-10) in the core's representation.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Footprint<S> {
+pub struct Footprint<S: Scalar> {
     /// The centre ray's face.
     pub face: Face,
     /// Face coordinates (plain).
@@ -76,7 +76,7 @@ impl<S: Scalar> Footprint<S> {
 
 /// Every stage's values for one fragment, for tracing and test vectors.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Trace<S> {
+pub struct Trace<S: Scalar> {
     /// The inputs, renormalised.
     pub input: Fragment<S>,
     /// Step 1 (bump only).
@@ -138,6 +138,7 @@ pub fn footprint<S: Scalar, E: Effects, V: Eigenvectors>(fragment: &Fragment<S>)
 
 /// [`footprint`] with every stage's values. A non-finite float input is treated as
 /// degenerate (with `saturated`); the host rejects such inputs before.
+#[inline(always)]
 pub fn trace<S: Scalar, E: Effects, V: Eigenvectors>(fragment: &Fragment<S>) -> Trace<S> {
     let mut flags = Flags::NONE;
     S::stage("0 input blocks");

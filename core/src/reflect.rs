@@ -7,7 +7,7 @@ use crate::scalar::Scalar;
 
 /// The reflected ray of eq. 4 with the dot products its derivatives reuse.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Reflection<S> {
+pub struct Reflection<S: Scalar> {
     /// v_r (normalised block).
     pub ray: Vec3<S>,
     /// n . n (rounded once).

@@ -3,14 +3,17 @@
 //! [`crate::math`]; nothing else calls these methods.
 //!
 //! Fixed point (`FixedI16/32/64<Frac>`, at least one integer bit): the mantissa is the raw
-//! two's-complement word with `Frac` fraction bits; the wide accumulator is an `i128` with
-//! `2 * Frac` fraction bits, so a product of two mantissas is exact. Rounding: products are
-//! exact, [`Scalar::round`] floors, [`Scalar::div`] truncates toward zero, [`Scalar::sqrt`]
-//! floors; every overflow saturates and is reported. No float is used.
+//! two's-complement word with `Frac` fraction bits; the wide accumulator has `2 * Frac`
+//! fraction bits, so a product of two mantissas is exact. It is the next native width
+//! (decision 37): `i64` for 16- and 32-bit words (`Frac <= 29` in 32-bit words), `i128` only
+//! for 64-bit words. Rounding: products are exact, [`Scalar::round`] floors, [`Scalar::div`]
+//! truncates toward zero, [`Scalar::sqrt`] floors; every overflow saturates and is reported.
+//! No float is used. Blocks carry an `i32` exponent.
 //!
-//! Floats (`f32`, `f64`, [`F32Fast`]): the wide type is the float itself; `libm` gives
-//! correctly rounded `sqrt` (bit-identical on host and targets); `F32Fast` uses micromath's
-//! fast `sqrt`, reciprocal and `log2` instead.
+//! Floats (`f32`, `f64`, [`F32Fast`]): the wide type is the float itself and blocks carry no
+//! exponent ([`Implicit`]): a float holds its own, so the pipeline runs plain float
+//! arithmetic (decision 37). `libm` gives correctly rounded `sqrt` (bit-identical on host
+//! and targets); `F32Fast` uses micromath's fast `sqrt`, reciprocal and `log2` instead.
 
 use core::fmt::Debug;
 use fixed::types::extra::{LeEqU16, LeEqU32, LeEqU64};
@@ -20,10 +23,69 @@ use fixed::{FixedI16, FixedI32, FixedI64};
 /// least 4). The fraction comes from the bit-by-bit squaring recurrence of [`Scalar::log2`].
 pub const LOD_FRAC_BITS: u32 = 8;
 
+/// A block's power-of-two exponent, as a format keeps it: fixed point carries an `i32`,
+/// floats carry none ([`Implicit`]), since each float value holds its own.
+pub trait Exponent: Copy + PartialEq + Debug + Send + Sync + 'static {
+    /// Whether blocks carry an exponent (false: mantissas are the values themselves).
+    const CARRIED: bool;
+    /// Exponent 0.
+    const ZERO: Self;
+    /// The exponent `k` (ignored when not carried).
+    fn new(k: i32) -> Self;
+    /// Its value (0 when not carried).
+    fn get(self) -> i32;
+    /// `self + k`, saturating (nothing when not carried).
+    #[inline(always)]
+    fn plus(self, k: i32) -> Self {
+        Self::new(self.get().saturating_add(k))
+    }
+    /// `self + other`, saturating.
+    #[inline(always)]
+    fn add(self, other: Self) -> Self {
+        self.plus(other.get())
+    }
+}
+
+impl Exponent for i32 {
+    const CARRIED: bool = true;
+    const ZERO: Self = 0;
+    #[inline(always)]
+    fn new(k: i32) -> Self {
+        k
+    }
+    #[inline(always)]
+    fn get(self) -> i32 {
+        self
+    }
+}
+
+/// The exponent of a format whose values carry their own (floats): nothing is stored.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Implicit;
+
+impl Exponent for Implicit {
+    const CARRIED: bool = false;
+    const ZERO: Self = Implicit;
+    #[inline(always)]
+    fn new(_: i32) -> Self {
+        Implicit
+    }
+    #[inline(always)]
+    fn get(self) -> i32 {
+        0
+    }
+    #[inline(always)]
+    fn plus(self, _: i32) -> Self {
+        Implicit
+    }
+}
+
 /// A number format the pipeline runs in.
 pub trait Scalar: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static {
     /// Exact products and their sums (fixed point); the float itself for floats.
     type Wide: Copy + PartialEq + PartialOrd + Debug;
+    /// How blocks of this format keep their exponent.
+    type Exp: Exponent;
     /// Name used on the command line and in reports (`i16f16`, `f32`, ...).
     const NAME: &'static str;
     /// Zero.
@@ -46,7 +108,7 @@ pub trait Scalar: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static 
     fn mul_wide(a: Self, b: Self) -> Self::Wide;
     /// `a` as a wide value (exact).
     fn widen(a: Self) -> Self::Wide;
-    /// `a + b`, saturating; `true` when it saturated.
+    /// `a + b`, saturating; `true` when it saturated (floats: plain, checked when narrowed).
     fn wide_add(a: Self::Wide, b: Self::Wide) -> (Self::Wide, bool);
     /// `-a`, saturating.
     fn wide_neg(a: Self::Wide) -> Self::Wide;
@@ -63,9 +125,10 @@ pub trait Scalar: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static 
     /// The wide `a` divided by `b`, truncated toward zero, saturating
     /// (`Some((q, saturated))`); `None` if `b == 0`.
     fn div(a: Self::Wide, b: Self) -> Option<(Self, bool)>;
-    /// `log2(2 m)` for a mantissa `m` in [1/2, 1): the fraction of a logarithm, in [0, 1).
-    /// Fixed point keeps [`LOD_FRAC_BITS`] bits, floored, by the squaring recurrence
-    /// (`t = m^2`; bit 1 and `m = t` if `t >= 1/2`, else bit 0 and `m = 2t`); floats compute it.
+    /// `log2 m`. Fixed point takes a mantissa `m` in [1/2, 1) and keeps [`LOD_FRAC_BITS`]
+    /// fraction bits of the result in [-1, 0), floored, by the squaring recurrence on `2m`
+    /// (`t = m^2`; bit 1 and `m = t` if `t >= 1/2`, else bit 0 and `m = 2t`); floats take any
+    /// positive value and compute it.
     fn log2(m: Self) -> Self;
     /// Called by [`crate::pipeline::trace`] as each stage of method.md section 2 begins, so
     /// that an instrumented format can attribute its operations (the host's op counter).
@@ -74,112 +137,52 @@ pub trait Scalar: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static 
     fn stage(_name: &'static str) {}
 }
 
-macro_rules! impl_fixed {
-    ($fixed:ident, $leq:ident, $int:ty, $bits:expr, $name:expr) => {
-        impl<Frac: $leq + Send + Sync + 'static> Scalar for $fixed<Frac> {
-            type Wide = i128;
-            const NAME: &'static str = $name;
-            const ZERO: Self = $fixed::<Frac>::ZERO;
-            const WIDE_ZERO: i128 = 0;
-            const IS_FIXED: bool = true;
-
-            fn from_q62(bits: i64) -> Self {
-                let frac = Self::FRAC_NBITS;
-                let wide = bits as i128;
-                let raw = if frac >= 62 { wide << (frac - 62) } else { (wide + (1i128 << (61 - frac))) >> (62 - frac) };
-                Self::from_bits(saturate::<$int>(raw).0)
-            }
-            fn saturated(negative: bool) -> Self {
-                if negative {
-                    Self::MIN
-                } else {
-                    Self::MAX
-                }
-            }
-            fn is_finite(self) -> bool {
-                true
-            }
-            fn neg(self) -> (Self, bool) {
-                let (raw, sat) = match self.to_bits().checked_neg() {
-                    Some(r) => (r, false),
-                    None => (<$int>::MAX, true),
-                };
-                (Self::from_bits(raw), sat)
-            }
-            fn mul_wide(a: Self, b: Self) -> i128 {
-                a.to_bits() as i128 * b.to_bits() as i128
-            }
-            fn widen(a: Self) -> i128 {
-                // Block mantissas in [1/2, 1) need an integer bit: a format without one
-                // does not compile.
-                const { assert!(Frac::U32 < $bits, "a fixed format needs at least one integer bit") };
-                (a.to_bits() as i128) << Self::FRAC_NBITS
-            }
-            fn wide_add(a: i128, b: i128) -> (i128, bool) {
-                match a.checked_add(b) {
-                    Some(s) => (s, false),
-                    None => (if a < 0 { i128::MIN } else { i128::MAX }, true),
-                }
-            }
-            fn wide_neg(a: i128) -> i128 {
-                a.checked_neg().unwrap_or(i128::MAX)
-            }
-            fn wide_shift(a: i128, k: i32) -> (i128, bool) {
-                shift_i128(a, k)
-            }
-            fn wide_lead(a: i128) -> Option<i32> {
-                if a == 0 {
-                    return None;
-                }
-                // The bits below the sign that differ from it: `!a` is `-a - 1` for a < 0.
-                let significant = if a < 0 { !a } else { a } as u128;
-                let bits = (u128::BITS - significant.leading_zeros()) as i32;
-                Some(bits - 1 - 2 * Self::FRAC_NBITS as i32)
-            }
-            fn round(a: i128, k: i32) -> (Self, bool) {
-                let (raw, sat_shift) = shift_i128(a, k.saturating_sub(Self::FRAC_NBITS as i32));
-                let (bits, sat) = saturate::<$int>(raw);
-                (Self::from_bits(bits), sat || sat_shift)
-            }
-            fn sqrt(a: i128) -> (Self, bool) {
-                if a <= 0 {
-                    return (Self::ZERO, false);
-                }
-                let (bits, sat) = saturate::<$int>((a as u128).isqrt() as i128);
-                (Self::from_bits(bits), sat)
-            }
-            fn div(a: i128, b: Self) -> Option<(Self, bool)> {
-                let q = a.checked_div(b.to_bits() as i128)?;
-                let (bits, sat) = saturate::<$int>(q);
-                Some((Self::from_bits(bits), sat))
-            }
-            fn log2(m: Self) -> Self {
-                let frac = Self::FRAC_NBITS;
-                let half = 1i128 << (frac - 1);
-                let mut y = m.to_bits() as i128;
-                let mut out: i128 = 0;
-                let mut bit = 1;
-                while bit <= LOD_FRAC_BITS && bit <= frac {
-                    let t = (y * y) >> frac;
-                    if t >= half {
-                        y = t;
-                        out |= 1i128 << (frac - bit);
-                    } else {
-                        y = t << 1;
-                    }
-                    bit += 1;
-                }
-                Self::from_bits(saturate::<$int>(out).0)
-            }
-        }
-    };
+/// The native integers used as wide accumulators: shifts, leading bits and saturation.
+trait WideInt: Copy + Ord {
+    /// `a * 2^k`: arithmetic (floor) shift right for `k < 0`, checked shift left.
+    fn shift(self, k: i32) -> (Self, bool);
+    /// The number of significant bits below the sign (0 for 0 and -1).
+    fn significant_bits(self) -> u32;
 }
 
-/// Saturates an `i128` to the raw integer type `T`; `true` when it saturated.
-fn saturate<T: TryFrom<i128> + Bounded>(raw: i128) -> (T, bool) {
+macro_rules! wide_int {
+    ($($t:ty: $u:ty),*) => {$(
+        impl WideInt for $t {
+            #[inline]
+            fn shift(self, k: i32) -> (Self, bool) {
+                if k >= 0 {
+                    let k = k as u32;
+                    if self == 0 {
+                        return (0, false);
+                    }
+                    if k < <$t>::BITS - 1 {
+                        let shifted = self << k;
+                        if shifted >> k == self {
+                            return (shifted, false);
+                        }
+                    }
+                    (if self < 0 { <$t>::MIN } else { <$t>::MAX }, true)
+                } else {
+                    (self >> k.unsigned_abs().min(<$t>::BITS - 1), false)
+                }
+            }
+            #[inline]
+            fn significant_bits(self) -> u32 {
+                // The bits below the sign that differ from it: `!a` is `-a - 1` for a < 0.
+                let significant = if self < 0 { !self } else { self } as $u;
+                <$u>::BITS - significant.leading_zeros()
+            }
+        }
+    )*};
+}
+wide_int!(i64: u64, i128: u128);
+
+/// Saturates a wide integer to the raw integer type `T`; `true` when it saturated.
+#[inline]
+fn saturate<W: Copy + Ord + Default, T: TryFrom<W> + Bounded>(raw: W) -> (T, bool) {
     match T::try_from(raw) {
         Ok(v) => (v, false),
-        Err(_) => (if raw < 0 { T::MIN_VALUE } else { T::MAX_VALUE }, true),
+        Err(_) => (if raw < W::default() { T::MIN_VALUE } else { T::MAX_VALUE }, true),
     }
 }
 
@@ -193,29 +196,170 @@ macro_rules! bounded {
 }
 bounded!(i16, i32, i64);
 
-/// `a * 2^k` on an `i128`: arithmetic (floor) shift right for `k < 0`, checked shift left.
-fn shift_i128(a: i128, k: i32) -> (i128, bool) {
-    if k >= 0 {
-        let k = k as u32;
-        if a == 0 {
-            return (0, false);
-        }
-        if k < 127 {
-            let shifted = a << k;
-            if shifted >> k == a {
-                return (shifted, false);
-            }
-        }
-        (if a < 0 { i128::MIN } else { i128::MAX }, true)
-    } else {
-        let k = k.unsigned_abs().min(127);
-        (a >> k, false)
+/// `floor(sqrt(a))` of a nonnegative `u64`, in 32-bit arithmetic when `a` fits.
+#[inline]
+fn isqrt_u64(a: u64) -> u64 {
+    match u32::try_from(a) {
+        Ok(small) => small.isqrt() as u64,
+        Err(_) => a.isqrt(),
     }
 }
 
-impl_fixed!(FixedI16, LeEqU16, i16, 16, "fixed16");
-impl_fixed!(FixedI32, LeEqU32, i32, 32, "fixed32");
-impl_fixed!(FixedI64, LeEqU64, i64, 64, "fixed64");
+/// `a / d` truncated toward zero, `None` if `d == 0`; an overflowing quotient
+/// (`i64::MIN / -1`) saturates. In 32-bit arithmetic when both fit: a native divide on the
+/// M4 and RV32IMAC, where 64-bit divides are software routines.
+#[inline]
+fn div_i64(a: i64, d: i64) -> Option<i64> {
+    if d == 0 {
+        return None;
+    }
+    Some(match (i32::try_from(a), i32::try_from(d)) {
+        (Ok(a32), Ok(d32)) => a32.checked_div(d32).map_or(-(a32 as i64), |q| q as i64),
+        _ => a.checked_div(d).unwrap_or(i64::MAX),
+    })
+}
+
+/// `a / d` truncated toward zero, `None` if `d == 0`; an overflowing quotient saturates.
+#[inline]
+fn div_i128(a: i128, d: i128) -> Option<i128> {
+    if d == 0 {
+        return None;
+    }
+    Some(a.checked_div(d).unwrap_or(i128::MAX))
+}
+
+/// `floor(sqrt(a))` of a nonnegative `u128`.
+#[inline]
+fn isqrt_u128(a: u128) -> u128 {
+    match u64::try_from(a) {
+        Ok(small) => isqrt_u64(small) as u128,
+        Err(_) => a.isqrt(),
+    }
+}
+
+macro_rules! impl_fixed {
+    ($fixed:ident, $leq:ident, $int:ty, $bits:expr, $name:expr,
+     wide: $wide:ty, unsigned: $uwide:ty, max_frac: $max_frac:expr, div: $div:path, isqrt: $isqrt:path) => {
+        impl<Frac: $leq + Send + Sync + 'static> Scalar for $fixed<Frac> {
+            type Wide = $wide;
+            type Exp = i32;
+            const NAME: &'static str = $name;
+            const ZERO: Self = $fixed::<Frac>::ZERO;
+            const WIDE_ZERO: $wide = 0;
+            const IS_FIXED: bool = true;
+
+            #[inline]
+            fn from_q62(bits: i64) -> Self {
+                let frac = Self::FRAC_NBITS;
+                // Round to nearest, ties up: `(bits + 2^(61 - frac)) >> (62 - frac)` without
+                // overflowing (bits / 2^62 lies in [-2, 2)).
+                let raw = if frac >= 62 {
+                    (bits as $wide) << (frac - 62)
+                } else {
+                    (((bits >> (61 - frac)) + 1) >> 1) as $wide
+                };
+                Self::from_bits(saturate::<$wide, $int>(raw).0)
+            }
+            fn saturated(negative: bool) -> Self {
+                if negative {
+                    Self::MIN
+                } else {
+                    Self::MAX
+                }
+            }
+            #[inline(always)]
+            fn is_finite(self) -> bool {
+                true
+            }
+            #[inline]
+            fn neg(self) -> (Self, bool) {
+                let (raw, sat) = match self.to_bits().checked_neg() {
+                    Some(r) => (r, false),
+                    None => (<$int>::MAX, true),
+                };
+                (Self::from_bits(raw), sat)
+            }
+            #[inline(always)]
+            fn mul_wide(a: Self, b: Self) -> $wide {
+                a.to_bits() as $wide * b.to_bits() as $wide
+            }
+            #[inline(always)]
+            fn widen(a: Self) -> $wide {
+                // Block mantissas in [1/2, 1) need an integer bit: a format without one does
+                // not compile. The wide type holds every sum of the pipeline exactly only up
+                // to `max_frac` fraction bits (decision 37).
+                const { assert!(Frac::U32 < $bits, "a fixed format needs at least one integer bit") };
+                const { assert!(Frac::U32 <= $max_frac, "too many fraction bits for this word's wide accumulator") };
+                (a.to_bits() as $wide) << Self::FRAC_NBITS
+            }
+            #[inline(always)]
+            fn wide_add(a: $wide, b: $wide) -> ($wide, bool) {
+                match a.checked_add(b) {
+                    Some(s) => (s, false),
+                    None => (if a < 0 { <$wide>::MIN } else { <$wide>::MAX }, true),
+                }
+            }
+            #[inline(always)]
+            fn wide_neg(a: $wide) -> $wide {
+                a.checked_neg().unwrap_or(<$wide>::MAX)
+            }
+            #[inline(always)]
+            fn wide_shift(a: $wide, k: i32) -> ($wide, bool) {
+                a.shift(k)
+            }
+            #[inline]
+            fn wide_lead(a: $wide) -> Option<i32> {
+                if a == 0 {
+                    return None;
+                }
+                Some(a.significant_bits() as i32 - 1 - 2 * Self::FRAC_NBITS as i32)
+            }
+            #[inline]
+            fn round(a: $wide, k: i32) -> (Self, bool) {
+                let (raw, sat_shift) = a.shift(k.saturating_sub(Self::FRAC_NBITS as i32));
+                let (bits, sat) = saturate::<$wide, $int>(raw);
+                (Self::from_bits(bits), sat || sat_shift)
+            }
+            #[inline]
+            fn sqrt(a: $wide) -> (Self, bool) {
+                if a <= 0 {
+                    return (Self::ZERO, false);
+                }
+                let (bits, sat) = saturate::<$wide, $int>($isqrt(a as $uwide) as $wide);
+                (Self::from_bits(bits), sat)
+            }
+            #[inline]
+            fn div(a: $wide, b: Self) -> Option<(Self, bool)> {
+                let q = $div(a, b.to_bits() as $wide)?;
+                let (bits, sat) = saturate::<$wide, $int>(q);
+                Some((Self::from_bits(bits), sat))
+            }
+            fn log2(m: Self) -> Self {
+                let frac = Self::FRAC_NBITS;
+                let half: $wide = 1 << (frac - 1);
+                let mut y = m.to_bits() as $wide;
+                // log2 m = log2(2m) - 1: the recurrence gives the bits of log2(2m) in [0, 1).
+                let mut out: $wide = -(1 << frac);
+                let mut bit = 1;
+                while bit <= LOD_FRAC_BITS && bit <= frac {
+                    let t = (y * y) >> frac;
+                    if t >= half {
+                        y = t;
+                        out |= 1 << (frac - bit);
+                    } else {
+                        y = t << 1;
+                    }
+                    bit += 1;
+                }
+                Self::from_bits(saturate::<$wide, $int>(out).0)
+            }
+        }
+    };
+}
+
+impl_fixed!(FixedI16, LeEqU16, i16, 16, "fixed16", wide: i64, unsigned: u64, max_frac: 15, div: div_i64, isqrt: isqrt_u64);
+impl_fixed!(FixedI32, LeEqU32, i32, 32, "fixed32", wide: i64, unsigned: u64, max_frac: 29, div: div_i64, isqrt: isqrt_u64);
+impl_fixed!(FixedI64, LeEqU64, i64, 64, "fixed64", wide: i128, unsigned: u128, max_frac: 61, div: div_i128, isqrt: isqrt_u128);
 
 /// An `f32` that computes square roots, reciprocals and `log2` with micromath's fast
 /// approximations (for MCUs; not bit-exact, sqrt within about 6 %, 1/x within 12.5 %).
@@ -224,10 +368,11 @@ pub struct F32Fast(pub f32);
 
 macro_rules! impl_float {
     ($t:ty, $raw:ty, $name:expr, |$x:ident| $get:expr, |$v:ident| $make:expr,
-     sqrt: $sqrt:expr, div: $div:expr, log2: $log2:expr, scalbn: $scalbn:path,
+     sqrt: $sqrt:expr, div: $div:expr, log2: $log2:expr,
      frexp: $frexp:path, q62: $q62:expr) => {
         impl Scalar for $t {
             type Wide = $raw;
+            type Exp = Implicit;
             const NAME: &'static str = $name;
             const ZERO: Self = {
                 let $v: $raw = 0.0;
@@ -268,14 +413,16 @@ macro_rules! impl_float {
                 let $x = a;
                 $get
             }
+            #[inline(always)]
             fn wide_add(a: $raw, b: $raw) -> ($raw, bool) {
-                finite_or_saturated(a + b)
+                (a + b, false)
             }
             fn wide_neg(a: $raw) -> $raw {
                 -a
             }
+            #[inline(always)]
             fn wide_shift(a: $raw, k: i32) -> ($raw, bool) {
-                finite_or_saturated($scalbn(a, k))
+                finite_or_saturated(a.times_pow2(k))
             }
             fn wide_lead(a: $raw) -> Option<i32> {
                 if a == 0.0 || !a.is_finite() {
@@ -285,8 +432,9 @@ macro_rules! impl_float {
                     Some(if m == -0.5 { e - 2 } else { e - 1 })
                 }
             }
+            #[inline(always)]
             fn round(a: $raw, k: i32) -> (Self, bool) {
-                let (w, sat) = finite_or_saturated($scalbn(a, k));
+                let (w, sat) = finite_or_saturated(a.times_pow2(k));
                 let $v = w;
                 ($make, sat)
             }
@@ -307,7 +455,7 @@ macro_rules! impl_float {
             fn log2(m: Self) -> Self {
                 let $x = m;
                 let arg = $get;
-                let $v: $raw = $log2(arg) + 1.0;
+                let $v: $raw = if arg > 0.0 { $log2(arg) } else { 0.0 };
                 $make
             }
         }
@@ -323,14 +471,27 @@ fn finite_or_saturated<F: FloatBits>(x: F) -> (F, bool) {
     }
 }
 
-/// What [`finite_or_saturated`] needs of a float.
+/// What [`finite_or_saturated`] and the float scaling need of a float.
 trait FloatBits: Copy {
     fn finite(self) -> bool;
     fn saturate(self) -> Self;
+    /// `self * 2^k`, exact unless it leaves the range: one multiply by a constant power of
+    /// two where `2^k` is a normal number (a constant `k` folds), `scalbn` beyond.
+    fn times_pow2(self, k: i32) -> Self;
 }
 impl FloatBits for f32 {
     fn finite(self) -> bool {
         self.is_finite()
+    }
+    #[inline(always)]
+    fn times_pow2(self, k: i32) -> f32 {
+        if k == 0 {
+            self
+        } else if (-126..=127).contains(&k) {
+            self * f32::from_bits(((k + 127) as u32) << 23)
+        } else {
+            libm::scalbnf(self, k)
+        }
     }
     fn saturate(self) -> f32 {
         if self.is_nan() {
@@ -345,6 +506,16 @@ impl FloatBits for f32 {
 impl FloatBits for f64 {
     fn finite(self) -> bool {
         self.is_finite()
+    }
+    #[inline(always)]
+    fn times_pow2(self, k: i32) -> f64 {
+        if k == 0 {
+            self
+        } else if (-1022..=1023).contains(&k) {
+            self * f64::from_bits(((k + 1023) as u64) << 52)
+        } else {
+            libm::scalbn(self, k)
+        }
     }
     fn saturate(self) -> f64 {
         if self.is_nan() {
@@ -366,12 +537,19 @@ fn q62_to_f32(bits: i64) -> f32 {
     q30 as i32 as f32 * (1.0 / 1_073_741_824.0)
 }
 
+/// micromath's fast `log2` on the significand in [1/2, 1), plus the exponent from the bits
+/// (micromath's approximation is kept to the range it was rated on).
+fn fast_log2(x: f32) -> f32 {
+    let (m, e) = libm::frexpf(x);
+    micromath::F32Ext::log2(m) + e as f32
+}
+
 impl_float!(f64, f64, "f64", |x| x, |v| v,
     sqrt: libm::sqrt, div: |a: f64, b: f64| a / b, log2: libm::log2,
-    scalbn: libm::scalbn, frexp: libm::frexp, q62: q62_to_f64);
+    frexp: libm::frexp, q62: q62_to_f64);
 impl_float!(f32, f32, "f32", |x| x, |v| v,
     sqrt: libm::sqrtf, div: |a: f32, b: f32| a / b, log2: libm::log2f,
-    scalbn: libm::scalbnf, frexp: libm::frexpf, q62: q62_to_f32);
+    frexp: libm::frexpf, q62: q62_to_f32);
 impl_float!(F32Fast, f32, "f32fast", |x| x.0, |v| F32Fast(v),
     sqrt: micromath::F32Ext::sqrt, div: |a: f32, b: f32| a * micromath::F32Ext::inv(b),
-    log2: micromath::F32Ext::log2, scalbn: libm::scalbnf, frexp: libm::frexpf, q62: q62_to_f32);
+    log2: fast_log2, frexp: libm::frexpf, q62: q62_to_f32);

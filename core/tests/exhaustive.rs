@@ -13,7 +13,7 @@ macro_rules! per_format {
             use super::*;
             type S = $t;
 
-            /// log2(2m) for every mantissa m in [1/2, 1): floor of the true value to
+            /// log2 m for every mantissa m in [1/2, 1): floor of the true value to
             /// LOD_FRAC_BITS bits, within one unit of that floor (the squarings round down).
             #[test]
             fn log2_fraction_every_mantissa() {
@@ -22,7 +22,7 @@ macro_rules! per_format {
                 for bits in (1 << (frac - 1))..(1i64 << frac) {
                     let m = S::from_bits(bits as $int);
                     let got = <S as Scalar>::log2(m).to_num::<f64>();
-                    let want = (2.0 * m.to_num::<f64>()).log2();
+                    let want = m.to_num::<f64>().log2();
                     assert!(got <= want + 1e-12 && want - got < 2.0 * unit, "m = {m}: {got} vs {want}");
                     assert_eq!(got % unit, 0.0, "m = {m}: more bits than LOD_FRAC_BITS");
                 }
@@ -50,7 +50,7 @@ macro_rules! per_format {
                 for den in [1i64, 3, 255, 1 << (frac - 1), (1 << frac) - 1] {
                     let d = S::from_bits(den as $int);
                     for num in (<$int>::MIN as i64..=<$int>::MAX as i64).step_by(7) {
-                        let wide = (num as i128) << frac;
+                        let wide = (num as i64) << frac;
                         let (q, sat) = <S as Scalar>::div(wide, d).unwrap();
                         let exact = (num as i128 * (1i128 << frac)) / den as i128;
                         let clamped = exact.clamp(<$int>::MIN as i128, <$int>::MAX as i128);
@@ -143,8 +143,8 @@ fn term_comparison_is_exact() {
     for a in values {
         for b in values {
             for (ea, eb) in [(0, 0), (3, -2), (-40, 10), (7, 7)] {
-                let ta = Term::<I16F16> { wide: (a as i128) << 32, exp: ea };
-                let tb = Term::<I16F16> { wide: (b as i128) << 32, exp: eb };
+                let ta = Term::<I16F16> { wide: (a as i64) << 32, exp: ea };
+                let tb = Term::<I16F16> { wide: (b as i64) << 32, exp: eb };
                 let want = (a as f64 * 2f64.powi(ea)).partial_cmp(&(b as f64 * 2f64.powi(eb))).unwrap();
                 assert_eq!(math::cmp_terms(ta, tb), want, "{a}*2^{ea} vs {b}*2^{eb}");
             }

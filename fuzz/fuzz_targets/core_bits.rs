@@ -1,6 +1,7 @@
-//! The core fed raw bit patterns in each fixed format: every mantissa, exponent and size
-//! field straight from the fuzzer's bytes, every effect set and eigenvector mode. Any
-//! panic (overflow checks are on) is a finding.
+//! The core fed raw bit patterns in each fixed format and in f32 and f64: every mantissa,
+//! exponent and size field straight from the fuzzer's bytes (floats: any bit pattern,
+//! non-finite included), every effect set and eigenvector mode. Any panic (overflow checks
+//! are on) is a finding.
 #![no_main]
 
 use fixed::types::{I16F16, I1F15, I32F32, I4F12, I8F24};
@@ -22,7 +23,7 @@ fn words(data: &[u8]) -> impl Fn(usize) -> u64 + '_ {
 /// A fragment whose every mantissa, exponent and size comes from the input words.
 fn fragment<S: Scalar>(w: &impl Fn(usize) -> u64, m: impl Fn(u64) -> S) -> Fragment<S> {
     let e = |i: usize| w(100 + i) as i32;
-    let v3 = |i: usize, exp: i32| Block { mantissa: [m(w(i)), m(w(i + 1)), m(w(i + 2))], exp };
+    let v3 = |i: usize, exp: i32| Block::from_parts([m(w(i)), m(w(i + 1)), m(w(i + 2))], exp);
     Fragment {
         v: v3(0, e(0)),
         dv_dx: v3(3, e(1)),
@@ -31,12 +32,12 @@ fn fragment<S: Scalar>(w: &impl Fn(usize) -> u64, m: impl Fn(u64) -> S) -> Fragm
         dn_dx: v3(12, e(4)),
         dn_dy: v3(15, e(5)),
         h: v3(18, e(6)),
-        b: Block { mantissa: [m(w(21)), m(w(22))], exp: e(7) },
+        b: Block::from_parts([m(w(21)), m(w(22))], e(7)),
         rough: v3(23, e(8)),
         rotation: [[m(w(26)), m(w(27)), m(w(28))], [m(w(29)), m(w(30)), m(w(31))], [m(w(32)), m(w(33)), m(w(34))]],
         face_size_log2: w(36) as u32,
         max_aniso_log2: (w(36) >> 32) as u32,
-        pixel_radius: Block { mantissa: [m(w(35))], exp: e(9) },
+        pixel_radius: Block::from_parts([m(w(35))], e(9)),
     }
 }
 
@@ -52,11 +53,13 @@ fn exercise<S: Scalar>(f: &Fragment<S>) {
 fuzz_target!(|data: &[u8]| {
     let Some((&which, rest)) = data.split_first() else { return };
     let w = words(rest);
-    match which % 5 {
+    match which % 7 {
         0 => exercise(&fragment(&w, |x| I16F16::from_bits(x as i32))),
         1 => exercise(&fragment(&w, |x| I8F24::from_bits(x as i32))),
         2 => exercise(&fragment(&w, |x| I32F32::from_bits(x as i64))),
         3 => exercise(&fragment(&w, |x| I4F12::from_bits(x as i16))),
-        _ => exercise(&fragment(&w, |x| I1F15::from_bits(x as i16))),
+        4 => exercise(&fragment(&w, |x| I1F15::from_bits(x as i16))),
+        5 => exercise(&fragment(&w, |x| f32::from_bits(x as u32))),
+        _ => exercise(&fragment(&w, f64::from_bits)),
     }
 });

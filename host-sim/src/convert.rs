@@ -1,13 +1,17 @@
 //! Conversions between plain f64 values and the core's formats, by the documented
-//! normalisation (method.md 2b): each input vector becomes a block whose largest |mantissa|
-//! lies in [1/2, 1), its mantissas rounded to nearest into the format, its exponent exact.
-//! So any magnitude an f64 holds is accepted; what a format cannot hold saturates and
-//! raises `saturated`.
+//! normalisation (method.md 2b): in fixed point each input vector becomes a block whose
+//! largest |mantissa| lies in [1/2, 1), its mantissas rounded to nearest into the format, its
+//! exponent exact. Floats carry no block exponent (decision 37): each scale-free input group,
+//! (v, dv/dx, dv/dy), (n_I, dn_I/dx, dn_I/dy) and h, is scaled by one exact power of two
+//! that puts its largest |component| in [1/2, 1), then rounded into the format; the method is
+//! homogeneous in each group, so this changes nothing but what the format can hold. So any
+//! magnitude an f64 holds is accepted; what a format cannot hold saturates and raises
+//! `saturated`.
 
 use crate::fragment::{FootprintF64, FragmentF64};
 use fixed::traits::Fixed;
 use footprint_core::math::Block;
-use footprint_core::{F32Fast, Flags, Footprint, Fragment, Scalar};
+use footprint_core::{Exponent, F32Fast, Flags, Footprint, Fragment, Scalar};
 use glam::DVec3;
 
 /// A format the host can convert to and from f64.
@@ -16,9 +20,14 @@ pub trait HostScalar: Scalar {
     fn from_f64(x: f64) -> (Self, bool);
     /// The value as f64 (exact for every format here but `F32Fast`'s and f32's rounding).
     fn to_f64(self) -> f64;
+    /// Floats: the exponent `e` at which values `m 2^e`, m in [1/2, 1), are the smallest
+    /// normal ones (`MIN_EXP`); where a group's range exceeds the format's, a vector that
+    /// would underflow to zero is held there instead (see [`group`]). Fixed point: unused.
+    const MIN_NORMAL_EXP: i32 = 0;
 }
 
 impl HostScalar for f64 {
+    const MIN_NORMAL_EXP: i32 = f64::MIN_EXP;
     fn from_f64(x: f64) -> (Self, bool) {
         (x, false)
     }
@@ -28,6 +37,7 @@ impl HostScalar for f64 {
 }
 
 impl HostScalar for f32 {
+    const MIN_NORMAL_EXP: i32 = f32::MIN_EXP;
     fn from_f64(x: f64) -> (Self, bool) {
         (x as f32, false)
     }
@@ -37,6 +47,7 @@ impl HostScalar for f32 {
 }
 
 impl HostScalar for F32Fast {
+    const MIN_NORMAL_EXP: i32 = f32::MIN_EXP;
     fn from_f64(x: f64) -> (Self, bool) {
         (F32Fast(x as f32), false)
     }
@@ -86,6 +97,36 @@ pub fn block<S: HostScalar, const N: usize>(x: [f64; N], flags: &mut Flags) -> B
     Block::from_parts(mantissa, exp)
 }
 
+/// A scale-free input group (method.md section 1: scaling the whole group changes nothing):
+/// in fixed point each vector its own block ([`block`]); in floats, which carry no block
+/// exponent, every vector scaled by the one power of two that puts the group's largest
+/// |component| in [1/2, 1) (exact), then rounded into the format. A group whose range
+/// exceeds the float's (a nonzero vector that would round to zero, e.g. v at 1e-300 beside
+/// dv/dx at 1e300) is held at the smallest normal magnitude instead, and flagged `saturated`:
+/// the float analogue of a value too large to hold (decision 37).
+pub fn group<S: HostScalar, const N: usize, const G: usize>(x: [[f64; N]; G], flags: &mut Flags) -> [Block<S, N>; G] {
+    if <S::Exp as Exponent>::CARRIED {
+        return x.map(|v| block(v, flags));
+    }
+    let top = x.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+    let exp = if top == 0.0 || !top.is_finite() { 0 } else { libm::frexp(top).1 };
+    x.map(|v| {
+        let mut shift = -exp;
+        let converts = |shift: i32| v.map(|c| S::from_f64(libm::scalbn(c, shift)));
+        let mut m = converts(shift);
+        if v.iter().any(|c| *c != 0.0) && m.iter().all(|(c, _)| *c == S::ZERO) {
+            let top = v.iter().fold(0.0f64, |t, c| t.max(c.abs()));
+            shift = S::MIN_NORMAL_EXP - libm::frexp(top).1;
+            m = converts(shift);
+            flags.insert(Flags::SATURATED);
+        }
+        Block::plain(m.map(|(c, sat)| {
+            flags.raise_if(sat, Flags::SATURATED);
+            c
+        }))
+    })
+}
+
 /// A block's values as f64; a value beyond f64's range becomes +-f64::MAX (the core has
 /// flagged `saturated` wherever that can happen in its plain outputs).
 pub fn values<S: HostScalar, const N: usize>(b: &Block<S, N>) -> [f64; N] {
@@ -94,9 +135,7 @@ pub fn values<S: HostScalar, const N: usize>(b: &Block<S, N>) -> [f64; N] {
         if x == 0.0 {
             return 0.0;
         }
-        // Scale in two steps so that a large exponent cannot overflow before a small mantissa.
-        let half = b.exp / 2;
-        (x * 2f64.powi(half) * 2f64.powi(b.exp - half)).clamp(f64::MIN, f64::MAX)
+        libm::scalbn(x, b.exponent()).clamp(f64::MIN, f64::MAX)
     })
 }
 
@@ -124,14 +163,17 @@ pub fn fragment<S: HostScalar>(f: &FragmentF64) -> (Fragment<S>, Flags) {
         m
     };
     let rotation = rotation.map(|row| row.map(|x| plain(x, &mut flags)));
+    let [v, dv_dx, dv_dy] = group([vec3(f.v), vec3(f.dv_dx), vec3(f.dv_dy)], &mut flags);
+    let [n, dn_dx, dn_dy] = group([vec3(f.n), vec3(f.dn_dx), vec3(f.dn_dy)], &mut flags);
+    let [h] = group([bump.map_or([0.0; 3], |b| vec3(b.h))], &mut flags);
     let frag = Fragment {
-        v: block(vec3(f.v), &mut flags),
-        dv_dx: block(vec3(f.dv_dx), &mut flags),
-        dv_dy: block(vec3(f.dv_dy), &mut flags),
-        n: block(vec3(f.n), &mut flags),
-        dn_dx: block(vec3(f.dn_dx), &mut flags),
-        dn_dy: block(vec3(f.dn_dy), &mut flags),
-        h: block(bump.map_or([0.0; 3], |b| vec3(b.h)), &mut flags),
+        v,
+        dv_dx,
+        dv_dy,
+        n,
+        dn_dx,
+        dn_dy,
+        h,
         b: block(bump.map_or([0.0; 2], |b| b.b), &mut flags),
         rough: block(bump.map_or([0.0; 3], |b| b.rough), &mut flags),
         rotation,

@@ -48,6 +48,7 @@ pub struct Counted(pub f64);
 
 impl Scalar for Counted {
     type Wide = f64;
+    type Exp = footprint_core::Implicit;
     const NAME: &'static str = "counted";
     const ZERO: Self = Counted(0.0);
     const WIDE_ZERO: f64 = 0.0;
@@ -119,9 +120,8 @@ pub fn count_ops<E: footprint_core::Effects, V: footprint_core::eigen::Eigenvect
 
 fn to_counted(f: &crate::fragment::FragmentF64) -> footprint_core::Fragment<Counted> {
     let (g, _) = crate::convert::fragment::<f64>(f);
-    let b3 = |b: footprint_core::math::Vec3<f64>| footprint_core::math::Block {
-        mantissa: b.mantissa.map(Counted),
-        exp: b.exp,
+    let b3 = |b: footprint_core::math::Vec3<f64>| {
+        footprint_core::math::Block::from_parts(b.mantissa.map(Counted), b.exponent())
     };
     footprint_core::Fragment {
         v: b3(g.v),
@@ -131,15 +131,15 @@ fn to_counted(f: &crate::fragment::FragmentF64) -> footprint_core::Fragment<Coun
         dn_dx: b3(g.dn_dx),
         dn_dy: b3(g.dn_dy),
         h: b3(g.h),
-        b: footprint_core::math::Block { mantissa: g.b.mantissa.map(Counted), exp: g.b.exp },
+        b: footprint_core::math::Block::from_parts(g.b.mantissa.map(Counted), g.b.exponent()),
         rough: b3(g.rough),
         rotation: g.rotation.map(|r| r.map(Counted)),
         face_size_log2: g.face_size_log2,
         max_aniso_log2: g.max_aniso_log2,
-        pixel_radius: footprint_core::math::Block {
-            mantissa: g.pixel_radius.mantissa.map(Counted),
-            exp: g.pixel_radius.exp,
-        },
+        pixel_radius: footprint_core::math::Block::from_parts(
+            g.pixel_radius.mantissa.map(Counted),
+            g.pixel_radius.exponent(),
+        ),
     }
 }
 

@@ -129,7 +129,7 @@ impl Vector {
             let field = if N == 1 { format!("{name}.m") } else { format!("{name}.m{i}") };
             self.push(field, input, Kind::Mantissa, S::WORD_BITS, m.raw() as i128);
         }
-        self.push(format!("{name}.e"), input, Kind::Exponent, EXP_BITS, b.exp as i128);
+        self.push(format!("{name}.e"), input, Kind::Exponent, EXP_BITS, b.exponent() as i128);
         self
     }
     fn plain<S: RawWord>(&mut self, name: &str, input: bool, x: S) -> &mut Self {

@@ -11,7 +11,7 @@ use footprint_core::{Aperture, Curved, Exact, Footprint, Fragment, Full, Scalar,
 /// A fragment whose every mantissa comes through `black_box`.
 pub fn opaque_fragment<S: Scalar>(seed: S) -> Fragment<S> {
     let m = |_: u8| black_box(seed);
-    let v3 = |i| Block { mantissa: [m(i), m(i + 1), m(i + 2)], exp: black_box(0) };
+    let v3 = |i| Block::from_parts([m(i), m(i + 1), m(i + 2)], black_box(0));
     Fragment {
         v: v3(0),
         dv_dx: v3(3),
@@ -20,12 +20,12 @@ pub fn opaque_fragment<S: Scalar>(seed: S) -> Fragment<S> {
         dn_dx: v3(12),
         dn_dy: v3(15),
         h: v3(18),
-        b: Block { mantissa: [m(21), m(22)], exp: black_box(0) },
+        b: Block::from_parts([m(21), m(22)], black_box(0)),
         rough: v3(23),
         rotation: [[m(26), m(27), m(28)], [m(29), m(30), m(31)], [m(32), m(33), m(34)]],
         face_size_log2: black_box(9),
         max_aniso_log2: black_box(4),
-        pixel_radius: Block { mantissa: [m(35)], exp: black_box(0) },
+        pixel_radius: Block::from_parts([m(35)], black_box(0)),
     }
 }
 

@@ -1,0 +1,93 @@
+//! The representation each format computes in (decision 37), checked on the types: floats
+//! carry no block exponent, and no fixed format of 32 bits or less accumulates in `i128`.
+//! The link-level twin (no i128 routine in the firmware-sized build) is in nostd-proof.
+
+use core::mem::size_of;
+use fixed::types::{I16F16, I1F15, I32F32, I4F12, I8F24};
+use footprint_core::eigen::{table_index, Shape};
+use footprint_core::math::{self, Block, Real, Term, Vec3};
+use footprint_core::table::TableConstants;
+use footprint_core::{Exponent, F32Fast, Scalar};
+
+/// A float block is its values: no exponent is stored or computed.
+#[test]
+fn float_blocks_carry_no_exponent() {
+    fn plain<S: Scalar>() {
+        assert!(!<S::Exp as Exponent>::CARRIED, "{} carries a block exponent", S::NAME);
+        assert_eq!(size_of::<S::Exp>(), 0, "{}: exponent is stored", S::NAME);
+        assert_eq!(size_of::<Vec3<S>>(), 3 * size_of::<S>(), "{}: a Vec3 is more than its values", S::NAME);
+    }
+    plain::<f32>();
+    plain::<f64>();
+    plain::<F32Fast>();
+}
+
+/// Fixed formats carry an exponent; those of 32 bits or less accumulate in 64 bits.
+#[test]
+fn narrow_fixed_formats_accumulate_in_64_bits() {
+    fn narrow<S: Scalar>() {
+        assert!(<S::Exp as Exponent>::CARRIED, "{}", S::NAME);
+        assert!(size_of::<S>() <= 4);
+        assert_eq!(size_of::<S::Wide>(), 8, "{}: the wide accumulator is not 64 bits", S::NAME);
+    }
+    narrow::<I16F16>();
+    narrow::<I8F24>();
+    narrow::<I4F12>();
+    narrow::<I1F15>();
+    // 64-bit words need the 128-bit accumulator (and have it).
+    assert_eq!(size_of::<<I32F32 as Scalar>::Wide>(), 16);
+}
+
+/// A float pipeline computes plain float arithmetic: a sum is the float sum, a quotient the
+/// float quotient, normalising changes nothing.
+#[test]
+fn float_arithmetic_is_plain() {
+    let mut flags = footprint_core::Flags::NONE;
+    let terms = [Term::<f32>::of(3.0e-30), Term::of(-1.5e20), Term::of(7.25)];
+    assert_eq!(math::sum(&terms, &mut flags).wide, 3.0e-30 + -1.5e20 + 7.25);
+    let b = Block::<f32, 3>::plain([1.0e-30, 3.0, -5.0e25]);
+    assert_eq!(b.normalised(&mut flags), b);
+    let q = math::div(Term::of(1.0e-20), &Real::plain([3.0f32]), &mut flags);
+    assert_eq!(q.m(), 1.0e-20 / 3.0);
+    assert_eq!(Block::<f32, 1>::from_parts([0.75], -130).m(), 0.75 * 2f32.powi(-130));
+    assert_eq!(flags, footprint_core::Flags::NONE);
+}
+
+/// The binary search of the table index finds the count of passing split angles that a
+/// scan of all T - 1 comparisons finds, for every sign and a grid of (b, c - a), in the
+/// 16-bit formats where rounded split constants lie closest together.
+#[test]
+fn table_index_search_equals_scan() {
+    fn check<S: Scalar, const T: usize>() {
+        let consts = TableConstants::<T>::VALUES;
+        for bi in -96i32..96 {
+            for di in -96i32..96 {
+                let b = Block::<S, 1>::from_parts([S::from_q62((bi as i64) << 55)], 0);
+                let d = Block::<S, 1>::from_parts([S::from_q62((di as i64) << 55)], 1);
+                let shape = Shape { b, c_minus_a: d, q: Block::ZERO };
+                let magnitude = |r: &Real<S>, extra: i32, c: S| {
+                    let t = math::product(r.m(), r.exp, c, <S::Exp as Exponent>::ZERO).scaled(extra);
+                    if r.m() < S::ZERO {
+                        t.neg()
+                    } else {
+                        t
+                    }
+                };
+                let scan = (0..T - 1)
+                    .filter(|&k| {
+                        let (cos, sin) = (S::from_q62(consts.split_cos[k]), S::from_q62(consts.split_sin[k]));
+                        math::cmp_terms(magnitude(&b, 1, cos), magnitude(&d, 0, sin)).is_gt()
+                    })
+                    .count();
+                assert_eq!(table_index::<S, T>(&shape), scan, "{} T={T} b={bi} d={di}", S::NAME);
+            }
+        }
+    }
+    check::<I4F12, 2>();
+    check::<I4F12, 3>();
+    check::<I4F12, 10>();
+    check::<I1F15, 16>();
+    check::<I4F12, 64>();
+    check::<I16F16, 10>();
+    check::<I16F16, 33>();
+}
