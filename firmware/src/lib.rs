@@ -84,7 +84,7 @@ pub struct RawBlock<const K: usize> {
 impl<const K: usize> RawBlock<K> {
     /// The block in format `S`, each mantissa rounded to nearest.
     pub fn to<S: Scalar>(&self) -> Block<S, K> {
-        Block { mantissa: self.q62.map(S::from_q62), exp: self.exp }
+        Block::from_parts(self.q62.map(S::from_q62), self.exp)
     }
 }
 
@@ -243,9 +243,9 @@ pub fn digest<S: Format>(fp: &Footprint<S>) -> u64 {
     d.word(fp.face.code() as u64);
     fp.uv.iter().for_each(|x| d.word(x.raw()));
     fp.k.mantissa.iter().for_each(|x| d.word(x.raw()));
-    d.int(fp.k.exp as i64);
+    d.int(fp.k.exponent() as i64);
     fp.axes.mantissa.iter().for_each(|x| d.word(x.raw()));
-    d.int(fp.axes.exp as i64);
+    d.int(fp.axes.exponent() as i64);
     fp.major.iter().for_each(|x| d.word(x.raw()));
     d.word(fp.assembly.probes as u64);
     d.word(fp.assembly.probes_log2 as u64);

@@ -15,7 +15,7 @@ fn show<S: Scalar, E: Effects>(label: &str) {
             fp.face.name(),
             fp.uv,
             fp.axes.mantissa,
-            fp.axes.exp,
+            fp.axes.exponent(),
             fp.assembly.probes,
             fp.assembly.lod,
             flags
