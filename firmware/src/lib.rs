@@ -3,9 +3,11 @@
 //! digest program, so that `firmware/run` can compare them line by line.
 //!
 //! - The batch ([`raw_fragment`]) is made with integer arithmetic only: splitmix64 draws
-//!   Q62 mantissas and block exponents; [`RawFragment::to`] turns the same integers into a
-//!   [`Fragment`] of any format with [`Scalar::from_q62`] (round to nearest to the format's
-//!   fraction bits), so every format sees the same fragments up to that rounding.
+//!   Q62 mantissas and block exponents, and a cube rotation composed of three plane
+//!   rotations by Pythagorean angles (cos, sin = a/c, b/c) in Q62; [`RawFragment::to`] turns
+//!   the same integers into a [`Fragment`] of any format with [`Scalar::from_q62`] (round to
+//!   nearest to the format's fraction bits), so every format sees the same fragments up to
+//!   that rounding.
 //! - Each result is reduced to a 64-bit digest of every output field's raw bits
 //!   ([`digest`]): face, uv, K mantissas and exponent, axes, major, probe count, lod, probe
 //!   step, flags, and every probe position the result's probe iterator yields.
@@ -115,6 +117,8 @@ pub struct RawFragment {
     pub max_aniso_log2: u32,
     /// Pixel radius.
     pub pixel_radius: RawBlock<1>,
+    /// Cube rotation A, row-major, Q62 (orthogonal up to the Q62 rounding).
+    pub rotation: [[i64; 3]; 3],
 }
 
 /// Q62 fraction `num / den` (den a power of two is exact).
@@ -122,8 +126,48 @@ const fn q(num: i64, den: i64) -> i64 {
     ONE / den * num
 }
 
+/// Pythagorean triples (a, b, c): an angle with cos a/c and sin b/c.
+const TRIPLES: [(i64, i64, i64); 5] = [(3, 4, 5), (5, 12, 13), (8, 15, 17), (7, 24, 25), (20, 21, 29)];
+
+/// `num / den` in Q62, rounded to nearest (0 <= num <= den).
+fn ratio(num: i64, den: i64) -> i64 {
+    ((((num as i128) << 62) + (den as i128 >> 1)) / den as i128) as i64
+}
+
+/// A 3x3 Q62 matrix.
+type Mat = [[i64; 3]; 3];
+
+/// A rotation about coordinate axis `axis` by a random Pythagorean angle (either of the
+/// triple's two acute angles, either sign), in Q62.
+fn plane_rotation(r: &mut SplitMix64, axis: usize) -> Mat {
+    let (a, b, c) = TRIPLES[r.below(TRIPLES.len() as u32) as usize];
+    let (cos, sin) = if r.below(2) == 0 { (a, b) } else { (b, a) };
+    let (cos, sin) = (ratio(cos, c), if r.below(2) == 0 { ratio(sin, c) } else { -ratio(sin, c) });
+    let (i, j) = ((axis + 1) % 3, (axis + 2) % 3);
+    let mut m = [[0; 3]; 3];
+    m[axis][axis] = ONE;
+    m[i][i] = cos;
+    m[j][j] = cos;
+    m[i][j] = -sin;
+    m[j][i] = sin;
+    m
+}
+
+/// `a b` in Q62, each entry rounded to nearest and kept in [-1, 1].
+fn mat_mul(a: &Mat, b: &Mat) -> Mat {
+    let mut m = [[0; 3]; 3];
+    for (i, row) in m.iter_mut().enumerate() {
+        for (j, x) in row.iter_mut().enumerate() {
+            let sum: i128 = (0..3).map(|k| a[i][k] as i128 * b[k][j] as i128).sum();
+            *x = ((sum + (1 << 61)) >> 62).clamp(-(ONE as i128), ONE as i128) as i64;
+        }
+    }
+    m
+}
+
 /// Fragment `index` of the batch: its own splitmix64 stream, so fragments are independent of
-/// one another and of the order they are made in.
+/// one another and of the order they are made in. The rotation is drawn last, so the other
+/// fields are those of the batch before it had one.
 pub fn raw_fragment(index: usize) -> RawFragment {
     let mut r = SplitMix64(SEED ^ mix(index as u64 + 1));
     let v_exp = 9 + r.below(3);
@@ -144,6 +188,8 @@ pub fn raw_fragment(index: usize) -> RawFragment {
         q62: [r.between(q(1, 4), ONE - 1), r.signed(q(1, 4)), r.between(q(1, 4), ONE - 1)],
         exp: -7 - r.below(4),
     };
+    let rotation =
+        mat_mul(&mat_mul(&plane_rotation(&mut r, 2), &plane_rotation(&mut r, 1)), &plane_rotation(&mut r, 0));
     RawFragment {
         v,
         dv_dx,
@@ -157,13 +203,13 @@ pub fn raw_fragment(index: usize) -> RawFragment {
         face_size_log2: 9,
         max_aniso_log2: 4,
         pixel_radius: RawBlock { q62: [HALF], exp: 1 },
+        rotation,
     }
 }
 
 impl RawFragment {
-    /// The fragment in format `S` (rotation: identity, unused by the effect sets run here).
+    /// The fragment in format `S`.
     pub fn to<S: Scalar>(&self) -> Fragment<S> {
-        let (one, zero) = (S::from_q62(ONE), S::ZERO);
         Fragment {
             v: self.v.to(),
             dv_dx: self.dv_dx.to(),
@@ -174,7 +220,7 @@ impl RawFragment {
             h: self.h.to(),
             b: self.b.to(),
             rough: self.rough.to(),
-            rotation: [[one, zero, zero], [zero, one, zero], [zero, zero, one]],
+            rotation: self.rotation.map(|row| row.map(S::from_q62)),
             face_size_log2: self.face_size_log2,
             max_aniso_log2: self.max_aniso_log2,
             pixel_radius: self.pixel_radius.to(),
