@@ -8,6 +8,9 @@
 //!   the same integers into a [`Fragment`] of any format with [`Scalar::from_q62`] (round to
 //!   nearest to the format's fraction bits), so every format sees the same fragments up to
 //!   that rounding.
+//! - Every measured (format, effect set, eigenvector mode) is a [`Pipeline`] with its own
+//!   non-inlined entry, `<footprint_firmware::pipelines::FORMAT::SET as Pipeline>::footprint`
+//!   (a symbol of its own: `firmware/run` reads each pipeline's code size from it).
 //! - Each result is reduced to a 64-bit digest of every output field's raw bits
 //!   ([`digest`]): face, uv, K mantissas and exponent, axes, major, probe count, lod, probe
 //!   step, flags, and every probe position the result's probe iterator yields.
@@ -20,10 +23,9 @@
 
 use core::fmt::{self, Write};
 use core::hint::black_box;
-use fixed::types::{I16F16, I32F32, I8F24};
-use footprint_core::eigen::Eigenvectors;
+use fixed::types::{I16F16, I32F32, I4F12, I8F24};
 use footprint_core::math::Block;
-use footprint_core::{Aperture, Effects, Exact, Footprint, Fragment, Scalar, Table, With};
+use footprint_core::{Footprint, Fragment, Scalar, Table, With};
 
 /// Fragments per batch.
 pub const N: usize = 64;
@@ -31,7 +33,7 @@ pub const N: usize = 64;
 pub const SEED: u64 = 0x466f_6f74_7072_696e;
 /// Curvature and bump, no cube rotation.
 pub type CurvedBump = With<true, true, false>;
-/// The eigenvector mode of every run: the paper's 10-entry table.
+/// The eigenvector mode of every run but the `+exact` one: the paper's 10-entry table.
 pub type Eig = Table<10>;
 
 /// 1 in Q62.
@@ -251,6 +253,7 @@ macro_rules! fixed_format {
 }
 fixed_format! {
     I16F16, "i16f16";
+    I4F12, "i4f12";
     I8F24, "i8f24";
     I32F32, "i32f32";
 }
@@ -378,13 +381,10 @@ fn emit(out: &mut dyn FnMut(&str), args: fmt::Arguments<'_>) {
 /// through `black_box`, so the work stays inside the window; not inlined, so that nothing
 /// of the caller (the next fragment, the digest) is scheduled into it.
 #[inline(never)]
-fn measured<S: Scalar, E: Effects, V: Eigenvectors, C: Counter>(
-    c: &mut C,
-    f: &Fragment<S>,
-) -> (Footprint<S>, Option<u32>) {
+fn measured<P: Pipeline, C: Counter>(c: &mut C, f: &Fragment<P::S>) -> (Footprint<P::S>, Option<u32>) {
     c.arm();
     let t0 = c.read();
-    let fp = black_box(footprint_core::footprint::<S, E, V>(black_box(f)));
+    let fp = black_box(P::footprint(black_box(f)));
     let t1 = c.read();
     (fp, c.instructions(t0, t1))
 }
@@ -431,47 +431,79 @@ fn sort(a: &mut [u32; N]) {
     }
 }
 
-/// Runs the batch in format `S` with effect set `E`: one `result` line per fragment, then
-/// (when the counter counts) one `cost` line. Returns whether every count was valid.
-pub fn batch<S: Format, E: Effects, V: Eigenvectors, C: Counter>(
-    c: &mut C,
-    effects: &str,
-    target: &str,
-    empty: u32,
-    out: &mut dyn FnMut(&str),
-) -> bool {
-    let mut costs = [0u32; N];
-    let mut valid = true;
-    for (i, cost) in costs.iter_mut().enumerate() {
-        let f = raw_fragment(i).to::<S>();
-        let (fp, insns) = measured::<S, E, V, C>(c, &f);
-        match insns {
-            Some(n) => *cost = n.saturating_sub(empty),
-            None => valid = false,
-        }
-        emit(out, format_args!("result {} {} {} {:016x}", S::LABEL, effects, i, digest(&fp)));
-    }
-    if C::COUNTS {
-        sort(&mut costs);
-        let median = (costs[N / 2 - 1] + costs[N / 2]) / 2;
-        if valid {
-            emit(
-                out,
-                format_args!("cost {} {} {} {} {} {}", S::LABEL, effects, target, median, costs[0], costs[N - 1]),
-            );
-        } else {
-            emit(out, format_args!("cost {} {} {} wrapped", S::LABEL, effects, target));
-        }
-    }
-    valid
+/// One measured pipeline: a format, an effect set and an eigenvector mode, with an entry of
+/// its own that is never inlined (so that it has a symbol of its own, whose code and callees
+/// `firmware/run` sizes, and so that every fragment's window holds one call).
+pub trait Pipeline {
+    /// The format.
+    type S: Format;
+    /// Label of the effect set (and eigenvector mode) in `result` and `cost` lines.
+    const EFFECTS: &'static str;
+    /// `footprint_core::footprint` of this pipeline.
+    fn footprint(f: &Fragment<Self::S>) -> Footprint<Self::S>;
 }
 
 /// Label of the aperture-only effect set.
 pub const APERTURE: &str = "aperture";
+/// Label of the aperture + curvature effect set.
+pub const CURVATURE: &str = "curvature";
 /// Label of the curvature + bump effect set.
 pub const CURVED_BUMP: &str = "curvature+bump";
-/// Label of the curvature + bump effect set with exact eigenvectors.
-pub const CURVED_BUMP_EXACT: &str = "curvature+bump+exact";
+/// Label of every effect (curvature + bump + rotation): the headline.
+pub const FULL: &str = "curvature+bump+rotation";
+/// Label of every effect with exact eigenvectors (the mode that meets 1 degree on the
+/// scene corpus).
+pub const FULL_EXACT: &str = "curvature+bump+rotation+exact";
+
+macro_rules! pipeline {
+    ($name:ident, $t:ty, $effects:ty, $eig:ty, $label:expr, $doc:expr) => {
+        #[doc = $doc]
+        #[derive(Clone, Copy, Debug)]
+        pub struct $name;
+
+        impl Pipeline for $name {
+            type S = $t;
+            const EFFECTS: &'static str = $label;
+            #[inline(never)]
+            fn footprint(f: &Fragment<$t>) -> Footprint<$t> {
+                footprint_core::footprint::<$t, $effects, $eig>(f)
+            }
+        }
+    };
+}
+
+macro_rules! pipelines {
+    ($($format:ident: $t:ty;)*) => {$(
+        #[doc = concat!("The measured pipelines in `", stringify!($t), "`.")]
+        pub mod $format {
+            use super::super::*;
+            use footprint_core::{effects, eigen::Exact};
+            pipeline!(Aperture, $t, effects::Aperture, Eig, APERTURE, "Aperture only, table 10.");
+            pipeline!(Curvature, $t, effects::Curved, Eig, CURVATURE, "Aperture and curvature, table 10.");
+            pipeline!(CurvatureBump, $t, CurvedBump, Eig, CURVED_BUMP, "Curvature and bump, table 10.");
+            pipeline!(All, $t, effects::Full, Eig, FULL, "Every effect, table 10.");
+            pipeline!(AllExact, $t, effects::Full, Exact, FULL_EXACT, "Every effect, exact eigenvectors.");
+        }
+    )*};
+}
+
+/// Every measured pipeline: a module per format, a type per effect set.
+pub mod pipelines {
+    pipelines! {
+        i16f16: fixed::types::I16F16;
+        i4f12: fixed::types::I4F12;
+        i8f24: fixed::types::I8F24;
+        i32f32: fixed::types::I32F32;
+        float32: f32;
+        float64: f64;
+    }
+}
+
+/// Something done for every measured pipeline in turn ([`each_pipeline`]).
+pub trait Visit {
+    /// Visits pipeline `P`; returns whether all went well.
+    fn visit<P: Pipeline>(&mut self) -> bool;
+}
 
 /// Which formats an image runs (all, unless a build limits them).
 #[derive(Clone, Copy, Debug)]
@@ -482,38 +514,84 @@ pub struct Formats {
     pub f64: bool,
 }
 
-/// One effect set and eigenvector mode in every format the build runs (fixed point first).
-fn every_format<E: Effects, V: Eigenvectors, C: Counter>(
-    c: &mut C,
-    effects: &str,
-    target: &str,
-    empty: u32,
-    formats: Formats,
-    out: &mut dyn FnMut(&str),
-) -> bool {
-    let mut ok = batch::<I16F16, E, V, C>(c, effects, target, empty, out);
-    ok &= batch::<I8F24, E, V, C>(c, effects, target, empty, out);
-    ok &= batch::<I32F32, E, V, C>(c, effects, target, empty, out);
-    if formats.f32 {
-        ok &= batch::<f32, E, V, C>(c, effects, target, empty, out);
+/// Visits every pipeline the build runs: effect set by effect set (aperture, curvature,
+/// curvature + bump, every effect, every effect with exact eigenvectors), each in every
+/// format (fixed point first: i16f16, i4f12, i8f24, i32f32, then f32, f64). Returns whether
+/// every visit went well.
+pub fn each_pipeline(v: &mut impl Visit, formats: Formats) -> bool {
+    use pipelines::*;
+    macro_rules! every_format {
+        ($set:ident) => {{
+            let mut ok = v.visit::<i16f16::$set>();
+            ok &= v.visit::<i4f12::$set>();
+            ok &= v.visit::<i8f24::$set>();
+            ok &= v.visit::<i32f32::$set>();
+            if formats.f32 {
+                ok &= v.visit::<float32::$set>();
+            }
+            if formats.f64 {
+                ok &= v.visit::<float64::$set>();
+            }
+            ok
+        }};
     }
-    if formats.f64 {
-        ok &= batch::<f64, E, V, C>(c, effects, target, empty, out);
-    }
+    let mut ok = every_format!(Aperture);
+    ok &= every_format!(Curvature);
+    ok &= every_format!(CurvatureBump);
+    ok &= every_format!(All);
+    ok &= every_format!(AllExact);
     ok
 }
 
-/// Every batch: both effect sets, every format; the `overhead` line, then `done`.
+/// Runs the batch through pipeline `P`: one `result` line per fragment, then (when the
+/// counter counts) one `cost` line. Returns whether every count was valid.
+pub fn batch<P: Pipeline, C: Counter>(c: &mut C, target: &str, empty: u32, out: &mut dyn FnMut(&str)) -> bool {
+    let (format, effects) = (<P::S as Format>::LABEL, P::EFFECTS);
+    let mut costs = [0u32; N];
+    let mut valid = true;
+    for (i, cost) in costs.iter_mut().enumerate() {
+        let f = raw_fragment(i).to::<P::S>();
+        let (fp, insns) = measured::<P, C>(c, &f);
+        match insns {
+            Some(n) => *cost = n.saturating_sub(empty),
+            None => valid = false,
+        }
+        emit(out, format_args!("result {} {} {} {:016x}", format, effects, i, digest(&fp)));
+    }
+    if C::COUNTS {
+        sort(&mut costs);
+        let median = (costs[N / 2 - 1] + costs[N / 2]) / 2;
+        if valid {
+            emit(out, format_args!("cost {} {} {} {} {} {}", format, effects, target, median, costs[0], costs[N - 1]));
+        } else {
+            emit(out, format_args!("cost {} {} {} wrapped", format, effects, target));
+        }
+    }
+    valid
+}
+
+/// [`batch`] for every pipeline.
+struct Batches<'a, C> {
+    c: &'a mut C,
+    target: &'a str,
+    empty: u32,
+    out: &'a mut dyn FnMut(&str),
+}
+
+impl<C: Counter> Visit for Batches<'_, C> {
+    fn visit<P: Pipeline>(&mut self) -> bool {
+        batch::<P, C>(self.c, self.target, self.empty, self.out)
+    }
+}
+
+/// Every batch: every pipeline of [`each_pipeline`]; the `overhead` line first, then `done`.
 /// Returns whether every count was valid.
 pub fn run<C: Counter>(c: &mut C, target: &str, formats: Formats, out: &mut dyn FnMut(&str)) -> bool {
     let empty = if C::COUNTS { overhead(c) } else { 0 };
     if C::COUNTS {
         emit(out, format_args!("overhead {} {}", target, empty));
     }
-    let mut ok = every_format::<Aperture, Eig, C>(c, APERTURE, target, empty, formats, out);
-    ok &= every_format::<CurvedBump, Eig, C>(c, CURVED_BUMP, target, empty, formats, out);
-    // The exact eigenvectors: the mode that meets 1 degree on the scene corpus.
-    ok &= every_format::<CurvedBump, Exact, C>(c, CURVED_BUMP_EXACT, target, empty, formats, out);
+    let ok = each_pipeline(&mut Batches { c, target, empty, out: &mut *out }, formats);
     out("done\n");
     ok
 }

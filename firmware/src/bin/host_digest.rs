@@ -1,10 +1,22 @@
 //! The batch on the host (std): the same `result` lines as the firmware images, from the
 //! same library code, for `firmware/run` to compare against.
-//! `host-digest --show` prints a readable summary of the i16f16 and f64 results instead.
+//! `host-digest --show` prints a readable summary of the i16f16 and f64 results instead;
+//! `host-digest --pipelines` prints `pipeline FORMAT EFFECTS TYPE` per measured pipeline, the
+//! type whose `Pipeline::footprint` entry `firmware/run` sizes in the images.
 
-use footprint_core::{Aperture, Effects, Scalar};
-use footprint_firmware::{raw_fragment, CurvedBump, Eig, Formats, NoCounter, N};
+use footprint_core::{Aperture, Effects, Full, Scalar};
+use footprint_firmware::{each_pipeline, raw_fragment, Eig, Format, Formats, NoCounter, Pipeline, Visit, N};
 use std::io::Write;
+
+/// Prints each pipeline's labels and type name.
+struct List;
+
+impl Visit for List {
+    fn visit<P: Pipeline>(&mut self) -> bool {
+        println!("pipeline {} {} {}", <P::S as Format>::LABEL, P::EFFECTS, std::any::type_name::<P>());
+        true
+    }
+}
 
 fn show<S: Scalar, E: Effects>(label: &str) {
     for i in 0..N {
@@ -27,13 +39,18 @@ fn main() {
     if std::env::args().nth(1).as_deref() == Some("--show") {
         show::<fixed::types::I16F16, Aperture>("i16f16 aperture");
         show::<f64, Aperture>("f64 aperture");
-        show::<fixed::types::I16F16, CurvedBump>("i16f16 curvature+bump");
-        show::<f64, CurvedBump>("f64 curvature+bump");
+        show::<fixed::types::I16F16, Full>("i16f16 curvature+bump+rotation");
+        show::<f64, Full>("f64 curvature+bump+rotation");
+        return;
+    }
+    let all = Formats { f32: true, f64: true };
+    if std::env::args().nth(1).as_deref() == Some("--pipelines") {
+        each_pipeline(&mut List, all);
         return;
     }
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
-    footprint_firmware::run(&mut NoCounter, "host", Formats { f32: true, f64: true }, &mut |line: &str| {
+    footprint_firmware::run(&mut NoCounter, "host", all, &mut |line: &str| {
         out.write_all(line.as_bytes()).expect("stdout");
     });
     out.flush().expect("stdout");
