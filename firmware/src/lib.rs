@@ -16,7 +16,8 @@
 //!   step, flags, and every probe position the result's probe iterator yields.
 //! - [`run`] prints `result FORMAT EFFECTS INDEX DIGEST` per fragment and, when the counter
 //!   counts, `cost FORMAT EFFECTS TARGET MEDIAN MIN MAX` per batch (instructions per fragment,
-//!   net of the empty measuring window), then `done`.
+//!   net of the empty measuring window) and, when the target meters its stack,
+//!   `stack FORMAT EFFECTS TARGET BYTES` (the most any fragment of the batch used), then `done`.
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs, rust_2018_idioms)]
@@ -309,16 +310,27 @@ pub fn digest<S: Format>(fp: &Footprint<S>) -> u64 {
     d.0
 }
 
-/// An instruction counter read around each fragment.
+/// An instruction counter read around each fragment, and optionally a stack meter.
 pub trait Counter {
     /// Whether the readings count instructions (false on the host: no `cost` lines).
     const COUNTS: bool;
+    /// Whether [`Counter::paint`] and [`Counter::stack_used`] meter the stack (`stack` lines).
+    const METERS_STACK: bool = false;
     /// Called before each window (e.g. to reload a short down-counter).
     fn arm(&mut self) {}
     /// A raw reading.
     fn read(&mut self) -> u32;
     /// Instructions between two readings; `None` if the counter cannot tell (it wrapped).
     fn instructions(&mut self, start: u32, end: u32) -> Option<u32>;
+    /// Called in the measuring function before the window, in its frame (an implementation
+    /// is `#[inline(always)]`): marks the stack pointer there and paints the stack below it.
+    fn paint(&mut self) {}
+    /// Called after the window: the bytes below the mark the pipeline call wrote (the
+    /// deepest word no longer painted), `None` if it reached the bottom of the painted
+    /// window (it may have used more).
+    fn stack_used(&mut self) -> Option<u32> {
+        Some(0)
+    }
 }
 
 /// A counter that counts nothing (the host).
@@ -379,14 +391,17 @@ fn emit(out: &mut dyn FnMut(&str), args: fmt::Arguments<'_>) {
 
 /// The pipeline on `f`, between two readings: the call and its inputs and result pass
 /// through `black_box`, so the work stays inside the window; not inlined, so that nothing
-/// of the caller (the next fragment, the digest) is scheduled into it.
+/// of the caller (the next fragment, the digest) is scheduled into it. The stack is painted
+/// before the window and scanned after it, outside the count.
 #[inline(never)]
-fn measured<P: Pipeline, C: Counter>(c: &mut C, f: &Fragment<P::S>) -> (Footprint<P::S>, Option<u32>) {
+fn measured<P: Pipeline, C: Counter>(c: &mut C, f: &Fragment<P::S>) -> (Footprint<P::S>, Option<u32>, Option<u32>) {
+    c.paint();
     c.arm();
     let t0 = c.read();
     let fp = black_box(P::footprint(black_box(f)));
     let t1 = c.read();
-    (fp, c.instructions(t0, t1))
+    let insns = c.instructions(t0, t1);
+    (fp, insns, c.stack_used())
 }
 
 /// The instructions of one window around `f`, the window's own included. Not inlined, so
@@ -437,7 +452,7 @@ fn sort(a: &mut [u32; N]) {
 pub trait Pipeline {
     /// The format.
     type S: Format;
-    /// Label of the effect set (and eigenvector mode) in `result` and `cost` lines.
+    /// Label of the effect set (and eigenvector mode) in `result`, `cost` and `stack` lines.
     const EFFECTS: &'static str;
     /// `footprint_core::footprint` of this pipeline.
     fn footprint(f: &Fragment<Self::S>) -> Footprint<Self::S>;
@@ -544,18 +559,25 @@ pub fn each_pipeline(v: &mut impl Visit, formats: Formats) -> bool {
 }
 
 /// Runs the batch through pipeline `P`: one `result` line per fragment, then (when the
-/// counter counts) one `cost` line. Returns whether every count was valid.
+/// counter counts) one `cost` line and (when it meters the stack) one `stack` line, `stack
+/// ... overflow` if a fragment reached the bottom of the painted window (for the run script
+/// to fail on; the results stay comparable). Returns whether every count was valid.
 pub fn batch<P: Pipeline, C: Counter>(c: &mut C, target: &str, empty: u32, out: &mut dyn FnMut(&str)) -> bool {
     let (format, effects) = (<P::S as Format>::LABEL, P::EFFECTS);
     let mut costs = [0u32; N];
     let mut valid = true;
+    let mut stack = Some(0u32);
     for (i, cost) in costs.iter_mut().enumerate() {
         let f = raw_fragment(i).to::<P::S>();
-        let (fp, insns) = measured::<P, C>(c, &f);
+        let (fp, insns, used) = measured::<P, C>(c, &f);
         match insns {
             Some(n) => *cost = n.saturating_sub(empty),
             None => valid = false,
         }
+        stack = match (stack, used) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            _ => None,
+        };
         emit(out, format_args!("result {} {} {} {:016x}", format, effects, i, digest(&fp)));
     }
     if C::COUNTS {
@@ -565,6 +587,12 @@ pub fn batch<P: Pipeline, C: Counter>(c: &mut C, target: &str, empty: u32, out: 
             emit(out, format_args!("cost {} {} {} {} {} {}", format, effects, target, median, costs[0], costs[N - 1]));
         } else {
             emit(out, format_args!("cost {} {} {} wrapped", format, effects, target));
+        }
+    }
+    if C::METERS_STACK {
+        match stack {
+            Some(bytes) => emit(out, format_args!("stack {} {} {} {}", format, effects, target, bytes)),
+            None => emit(out, format_args!("stack {} {} {} overflow", format, effects, target)),
         }
     }
     valid
