@@ -3,25 +3,30 @@
 //! digest program, so that `firmware/run` can compare them line by line.
 //!
 //! - The batch ([`raw_fragment`]) is made with integer arithmetic only: splitmix64 draws
-//!   Q62 mantissas and block exponents; [`RawFragment::to`] turns the same integers into a
-//!   [`Fragment`] of any format with [`Scalar::from_q62`] (round to nearest to the format's
-//!   fraction bits), so every format sees the same fragments up to that rounding.
+//!   Q62 mantissas and block exponents, and a cube rotation composed of three plane
+//!   rotations by Pythagorean angles (cos, sin = a/c, b/c) in Q62; [`RawFragment::to`] turns
+//!   the same integers into a [`Fragment`] of any format with [`Scalar::from_q62`] (round to
+//!   nearest to the format's fraction bits), so every format sees the same fragments up to
+//!   that rounding.
+//! - Every measured (format, effect set, eigenvector mode) is a [`Pipeline`] with its own
+//!   non-inlined entry, `<footprint_firmware::pipelines::FORMAT::SET as Pipeline>::footprint`
+//!   (a symbol of its own: `firmware/run` reads each pipeline's code size from it).
 //! - Each result is reduced to a 64-bit digest of every output field's raw bits
 //!   ([`digest`]): face, uv, K mantissas and exponent, axes, major, probe count, lod, probe
 //!   step, flags, and every probe position the result's probe iterator yields.
 //! - [`run`] prints `result FORMAT EFFECTS INDEX DIGEST` per fragment and, when the counter
 //!   counts, `cost FORMAT EFFECTS TARGET MEDIAN MIN MAX` per batch (instructions per fragment,
-//!   net of the empty measuring window), then `done`.
+//!   net of the empty measuring window) and, when the target meters its stack,
+//!   `stack FORMAT EFFECTS TARGET BYTES` (the most any fragment of the batch used), then `done`.
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs, rust_2018_idioms)]
 
 use core::fmt::{self, Write};
 use core::hint::black_box;
-use fixed::types::{I16F16, I32F32, I8F24};
-use footprint_core::eigen::Eigenvectors;
+use fixed::types::{I16F16, I32F32, I4F12, I8F24};
 use footprint_core::math::Block;
-use footprint_core::{Aperture, Effects, Exact, Footprint, Fragment, Scalar, Table, With};
+use footprint_core::{Footprint, Fragment, Scalar, Table, With};
 
 /// Fragments per batch.
 pub const N: usize = 64;
@@ -29,7 +34,7 @@ pub const N: usize = 64;
 pub const SEED: u64 = 0x466f_6f74_7072_696e;
 /// Curvature and bump, no cube rotation.
 pub type CurvedBump = With<true, true, false>;
-/// The eigenvector mode of every run: the paper's 10-entry table.
+/// The eigenvector mode of every run but the `+exact` one: the paper's 10-entry table.
 pub type Eig = Table<10>;
 
 /// 1 in Q62.
@@ -84,7 +89,7 @@ pub struct RawBlock<const K: usize> {
 impl<const K: usize> RawBlock<K> {
     /// The block in format `S`, each mantissa rounded to nearest.
     pub fn to<S: Scalar>(&self) -> Block<S, K> {
-        Block { mantissa: self.q62.map(S::from_q62), exp: self.exp }
+        Block::from_parts(self.q62.map(S::from_q62), self.exp)
     }
 }
 
@@ -115,6 +120,8 @@ pub struct RawFragment {
     pub max_aniso_log2: u32,
     /// Pixel radius.
     pub pixel_radius: RawBlock<1>,
+    /// Cube rotation A, row-major, Q62 (orthogonal up to the Q62 rounding).
+    pub rotation: [[i64; 3]; 3],
 }
 
 /// Q62 fraction `num / den` (den a power of two is exact).
@@ -122,8 +129,48 @@ const fn q(num: i64, den: i64) -> i64 {
     ONE / den * num
 }
 
+/// Pythagorean triples (a, b, c): an angle with cos a/c and sin b/c.
+const TRIPLES: [(i64, i64, i64); 5] = [(3, 4, 5), (5, 12, 13), (8, 15, 17), (7, 24, 25), (20, 21, 29)];
+
+/// `num / den` in Q62, rounded to nearest (0 <= num <= den).
+fn ratio(num: i64, den: i64) -> i64 {
+    ((((num as i128) << 62) + (den as i128 >> 1)) / den as i128) as i64
+}
+
+/// A 3x3 Q62 matrix.
+type Mat = [[i64; 3]; 3];
+
+/// A rotation about coordinate axis `axis` by a random Pythagorean angle (either of the
+/// triple's two acute angles, either sign), in Q62.
+fn plane_rotation(r: &mut SplitMix64, axis: usize) -> Mat {
+    let (a, b, c) = TRIPLES[r.below(TRIPLES.len() as u32) as usize];
+    let (cos, sin) = if r.below(2) == 0 { (a, b) } else { (b, a) };
+    let (cos, sin) = (ratio(cos, c), if r.below(2) == 0 { ratio(sin, c) } else { -ratio(sin, c) });
+    let (i, j) = ((axis + 1) % 3, (axis + 2) % 3);
+    let mut m = [[0; 3]; 3];
+    m[axis][axis] = ONE;
+    m[i][i] = cos;
+    m[j][j] = cos;
+    m[i][j] = -sin;
+    m[j][i] = sin;
+    m
+}
+
+/// `a b` in Q62, each entry rounded to nearest and kept in [-1, 1].
+fn mat_mul(a: &Mat, b: &Mat) -> Mat {
+    let mut m = [[0; 3]; 3];
+    for (i, row) in m.iter_mut().enumerate() {
+        for (j, x) in row.iter_mut().enumerate() {
+            let sum: i128 = (0..3).map(|k| a[i][k] as i128 * b[k][j] as i128).sum();
+            *x = ((sum + (1 << 61)) >> 62).clamp(-(ONE as i128), ONE as i128) as i64;
+        }
+    }
+    m
+}
+
 /// Fragment `index` of the batch: its own splitmix64 stream, so fragments are independent of
-/// one another and of the order they are made in.
+/// one another and of the order they are made in. The rotation is drawn last, so the other
+/// fields are those of the batch before it had one.
 pub fn raw_fragment(index: usize) -> RawFragment {
     let mut r = SplitMix64(SEED ^ mix(index as u64 + 1));
     let v_exp = 9 + r.below(3);
@@ -144,6 +191,8 @@ pub fn raw_fragment(index: usize) -> RawFragment {
         q62: [r.between(q(1, 4), ONE - 1), r.signed(q(1, 4)), r.between(q(1, 4), ONE - 1)],
         exp: -7 - r.below(4),
     };
+    let rotation =
+        mat_mul(&mat_mul(&plane_rotation(&mut r, 2), &plane_rotation(&mut r, 1)), &plane_rotation(&mut r, 0));
     RawFragment {
         v,
         dv_dx,
@@ -157,13 +206,13 @@ pub fn raw_fragment(index: usize) -> RawFragment {
         face_size_log2: 9,
         max_aniso_log2: 4,
         pixel_radius: RawBlock { q62: [HALF], exp: 1 },
+        rotation,
     }
 }
 
 impl RawFragment {
-    /// The fragment in format `S` (rotation: identity, unused by the effect sets run here).
+    /// The fragment in format `S`.
     pub fn to<S: Scalar>(&self) -> Fragment<S> {
-        let (one, zero) = (S::from_q62(ONE), S::ZERO);
         Fragment {
             v: self.v.to(),
             dv_dx: self.dv_dx.to(),
@@ -174,7 +223,7 @@ impl RawFragment {
             h: self.h.to(),
             b: self.b.to(),
             rough: self.rough.to(),
-            rotation: [[one, zero, zero], [zero, one, zero], [zero, zero, one]],
+            rotation: self.rotation.map(|row| row.map(S::from_q62)),
             face_size_log2: self.face_size_log2,
             max_aniso_log2: self.max_aniso_log2,
             pixel_radius: self.pixel_radius.to(),
@@ -205,6 +254,7 @@ macro_rules! fixed_format {
 }
 fixed_format! {
     I16F16, "i16f16";
+    I4F12, "i4f12";
     I8F24, "i8f24";
     I32F32, "i32f32";
 }
@@ -243,9 +293,9 @@ pub fn digest<S: Format>(fp: &Footprint<S>) -> u64 {
     d.word(fp.face.code() as u64);
     fp.uv.iter().for_each(|x| d.word(x.raw()));
     fp.k.mantissa.iter().for_each(|x| d.word(x.raw()));
-    d.int(fp.k.exp as i64);
+    d.int(fp.k.exponent() as i64);
     fp.axes.mantissa.iter().for_each(|x| d.word(x.raw()));
-    d.int(fp.axes.exp as i64);
+    d.int(fp.axes.exponent() as i64);
     fp.major.iter().for_each(|x| d.word(x.raw()));
     d.word(fp.assembly.probes as u64);
     d.word(fp.assembly.probes_log2 as u64);
@@ -260,16 +310,27 @@ pub fn digest<S: Format>(fp: &Footprint<S>) -> u64 {
     d.0
 }
 
-/// An instruction counter read around each fragment.
+/// An instruction counter read around each fragment, and optionally a stack meter.
 pub trait Counter {
     /// Whether the readings count instructions (false on the host: no `cost` lines).
     const COUNTS: bool;
+    /// Whether [`Counter::paint`] and [`Counter::stack_used`] meter the stack (`stack` lines).
+    const METERS_STACK: bool = false;
     /// Called before each window (e.g. to reload a short down-counter).
     fn arm(&mut self) {}
     /// A raw reading.
     fn read(&mut self) -> u32;
     /// Instructions between two readings; `None` if the counter cannot tell (it wrapped).
     fn instructions(&mut self, start: u32, end: u32) -> Option<u32>;
+    /// Called in the measuring function before the window, in its frame (an implementation
+    /// is `#[inline(always)]`): marks the stack pointer there and paints the stack below it.
+    fn paint(&mut self) {}
+    /// Called after the window: the bytes below the mark the pipeline call wrote (the
+    /// deepest word no longer painted), `None` if it reached the bottom of the painted
+    /// window (it may have used more).
+    fn stack_used(&mut self) -> Option<u32> {
+        Some(0)
+    }
 }
 
 /// A counter that counts nothing (the host).
@@ -330,17 +391,17 @@ fn emit(out: &mut dyn FnMut(&str), args: fmt::Arguments<'_>) {
 
 /// The pipeline on `f`, between two readings: the call and its inputs and result pass
 /// through `black_box`, so the work stays inside the window; not inlined, so that nothing
-/// of the caller (the next fragment, the digest) is scheduled into it.
+/// of the caller (the next fragment, the digest) is scheduled into it. The stack is painted
+/// before the window and scanned after it, outside the count.
 #[inline(never)]
-fn measured<S: Scalar, E: Effects, V: Eigenvectors, C: Counter>(
-    c: &mut C,
-    f: &Fragment<S>,
-) -> (Footprint<S>, Option<u32>) {
+fn measured<P: Pipeline, C: Counter>(c: &mut C, f: &Fragment<P::S>) -> (Footprint<P::S>, Option<u32>, Option<u32>) {
+    c.paint();
     c.arm();
     let t0 = c.read();
-    let fp = black_box(footprint_core::footprint::<S, E, V>(black_box(f)));
+    let fp = black_box(P::footprint(black_box(f)));
     let t1 = c.read();
-    (fp, c.instructions(t0, t1))
+    let insns = c.instructions(t0, t1);
+    (fp, insns, c.stack_used())
 }
 
 /// The instructions of one window around `f`, the window's own included. Not inlined, so
@@ -385,47 +446,79 @@ fn sort(a: &mut [u32; N]) {
     }
 }
 
-/// Runs the batch in format `S` with effect set `E`: one `result` line per fragment, then
-/// (when the counter counts) one `cost` line. Returns whether every count was valid.
-pub fn batch<S: Format, E: Effects, V: Eigenvectors, C: Counter>(
-    c: &mut C,
-    effects: &str,
-    target: &str,
-    empty: u32,
-    out: &mut dyn FnMut(&str),
-) -> bool {
-    let mut costs = [0u32; N];
-    let mut valid = true;
-    for (i, cost) in costs.iter_mut().enumerate() {
-        let f = raw_fragment(i).to::<S>();
-        let (fp, insns) = measured::<S, E, V, C>(c, &f);
-        match insns {
-            Some(n) => *cost = n.saturating_sub(empty),
-            None => valid = false,
-        }
-        emit(out, format_args!("result {} {} {} {:016x}", S::LABEL, effects, i, digest(&fp)));
-    }
-    if C::COUNTS {
-        sort(&mut costs);
-        let median = (costs[N / 2 - 1] + costs[N / 2]) / 2;
-        if valid {
-            emit(
-                out,
-                format_args!("cost {} {} {} {} {} {}", S::LABEL, effects, target, median, costs[0], costs[N - 1]),
-            );
-        } else {
-            emit(out, format_args!("cost {} {} {} wrapped", S::LABEL, effects, target));
-        }
-    }
-    valid
+/// One measured pipeline: a format, an effect set and an eigenvector mode, with an entry of
+/// its own that is never inlined (so that it has a symbol of its own, whose code and callees
+/// `firmware/run` sizes, and so that every fragment's window holds one call).
+pub trait Pipeline {
+    /// The format.
+    type S: Format;
+    /// Label of the effect set (and eigenvector mode) in `result`, `cost` and `stack` lines.
+    const EFFECTS: &'static str;
+    /// `footprint_core::footprint` of this pipeline.
+    fn footprint(f: &Fragment<Self::S>) -> Footprint<Self::S>;
 }
 
 /// Label of the aperture-only effect set.
 pub const APERTURE: &str = "aperture";
+/// Label of the aperture + curvature effect set.
+pub const CURVATURE: &str = "curvature";
 /// Label of the curvature + bump effect set.
 pub const CURVED_BUMP: &str = "curvature+bump";
-/// Label of the curvature + bump effect set with exact eigenvectors.
-pub const CURVED_BUMP_EXACT: &str = "curvature+bump+exact";
+/// Label of every effect (curvature + bump + rotation): the headline.
+pub const FULL: &str = "curvature+bump+rotation";
+/// Label of every effect with exact eigenvectors (the mode that meets 1 degree on the
+/// scene corpus).
+pub const FULL_EXACT: &str = "curvature+bump+rotation+exact";
+
+macro_rules! pipeline {
+    ($name:ident, $t:ty, $effects:ty, $eig:ty, $label:expr, $doc:expr) => {
+        #[doc = $doc]
+        #[derive(Clone, Copy, Debug)]
+        pub struct $name;
+
+        impl Pipeline for $name {
+            type S = $t;
+            const EFFECTS: &'static str = $label;
+            #[inline(never)]
+            fn footprint(f: &Fragment<$t>) -> Footprint<$t> {
+                footprint_core::footprint::<$t, $effects, $eig>(f)
+            }
+        }
+    };
+}
+
+macro_rules! pipelines {
+    ($($format:ident: $t:ty;)*) => {$(
+        #[doc = concat!("The measured pipelines in `", stringify!($t), "`.")]
+        pub mod $format {
+            use super::super::*;
+            use footprint_core::{effects, eigen::Exact};
+            pipeline!(Aperture, $t, effects::Aperture, Eig, APERTURE, "Aperture only, table 10.");
+            pipeline!(Curvature, $t, effects::Curved, Eig, CURVATURE, "Aperture and curvature, table 10.");
+            pipeline!(CurvatureBump, $t, CurvedBump, Eig, CURVED_BUMP, "Curvature and bump, table 10.");
+            pipeline!(All, $t, effects::Full, Eig, FULL, "Every effect, table 10.");
+            pipeline!(AllExact, $t, effects::Full, Exact, FULL_EXACT, "Every effect, exact eigenvectors.");
+        }
+    )*};
+}
+
+/// Every measured pipeline: a module per format, a type per effect set.
+pub mod pipelines {
+    pipelines! {
+        i16f16: fixed::types::I16F16;
+        i4f12: fixed::types::I4F12;
+        i8f24: fixed::types::I8F24;
+        i32f32: fixed::types::I32F32;
+        float32: f32;
+        float64: f64;
+    }
+}
+
+/// Something done for every measured pipeline in turn ([`each_pipeline`]).
+pub trait Visit {
+    /// Visits pipeline `P`; returns whether all went well.
+    fn visit<P: Pipeline>(&mut self) -> bool;
+}
 
 /// Which formats an image runs (all, unless a build limits them).
 #[derive(Clone, Copy, Debug)]
@@ -436,38 +529,97 @@ pub struct Formats {
     pub f64: bool,
 }
 
-/// One effect set and eigenvector mode in every format the build runs (fixed point first).
-fn every_format<E: Effects, V: Eigenvectors, C: Counter>(
-    c: &mut C,
-    effects: &str,
-    target: &str,
-    empty: u32,
-    formats: Formats,
-    out: &mut dyn FnMut(&str),
-) -> bool {
-    let mut ok = batch::<I16F16, E, V, C>(c, effects, target, empty, out);
-    ok &= batch::<I8F24, E, V, C>(c, effects, target, empty, out);
-    ok &= batch::<I32F32, E, V, C>(c, effects, target, empty, out);
-    if formats.f32 {
-        ok &= batch::<f32, E, V, C>(c, effects, target, empty, out);
+/// Visits every pipeline the build runs: effect set by effect set (aperture, curvature,
+/// curvature + bump, every effect, every effect with exact eigenvectors), each in every
+/// format (fixed point first: i16f16, i4f12, i8f24, i32f32, then f32, f64). Returns whether
+/// every visit went well.
+pub fn each_pipeline(v: &mut impl Visit, formats: Formats) -> bool {
+    use pipelines::*;
+    macro_rules! every_format {
+        ($set:ident) => {{
+            let mut ok = v.visit::<i16f16::$set>();
+            ok &= v.visit::<i4f12::$set>();
+            ok &= v.visit::<i8f24::$set>();
+            ok &= v.visit::<i32f32::$set>();
+            if formats.f32 {
+                ok &= v.visit::<float32::$set>();
+            }
+            if formats.f64 {
+                ok &= v.visit::<float64::$set>();
+            }
+            ok
+        }};
     }
-    if formats.f64 {
-        ok &= batch::<f64, E, V, C>(c, effects, target, empty, out);
-    }
+    let mut ok = every_format!(Aperture);
+    ok &= every_format!(Curvature);
+    ok &= every_format!(CurvatureBump);
+    ok &= every_format!(All);
+    ok &= every_format!(AllExact);
     ok
 }
 
-/// Every batch: both effect sets, every format; the `overhead` line, then `done`.
+/// Runs the batch through pipeline `P`: one `result` line per fragment, then (when the
+/// counter counts) one `cost` line and (when it meters the stack) one `stack` line, `stack
+/// ... overflow` if a fragment reached the bottom of the painted window (for the run script
+/// to fail on; the results stay comparable). Returns whether every count was valid.
+pub fn batch<P: Pipeline, C: Counter>(c: &mut C, target: &str, empty: u32, out: &mut dyn FnMut(&str)) -> bool {
+    let (format, effects) = (<P::S as Format>::LABEL, P::EFFECTS);
+    let mut costs = [0u32; N];
+    let mut valid = true;
+    let mut stack = Some(0u32);
+    for (i, cost) in costs.iter_mut().enumerate() {
+        let f = raw_fragment(i).to::<P::S>();
+        let (fp, insns, used) = measured::<P, C>(c, &f);
+        match insns {
+            Some(n) => *cost = n.saturating_sub(empty),
+            None => valid = false,
+        }
+        stack = match (stack, used) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            _ => None,
+        };
+        emit(out, format_args!("result {} {} {} {:016x}", format, effects, i, digest(&fp)));
+    }
+    if C::COUNTS {
+        sort(&mut costs);
+        let median = (costs[N / 2 - 1] + costs[N / 2]) / 2;
+        if valid {
+            emit(out, format_args!("cost {} {} {} {} {} {}", format, effects, target, median, costs[0], costs[N - 1]));
+        } else {
+            emit(out, format_args!("cost {} {} {} wrapped", format, effects, target));
+        }
+    }
+    if C::METERS_STACK {
+        match stack {
+            Some(bytes) => emit(out, format_args!("stack {} {} {} {}", format, effects, target, bytes)),
+            None => emit(out, format_args!("stack {} {} {} overflow", format, effects, target)),
+        }
+    }
+    valid
+}
+
+/// [`batch`] for every pipeline.
+struct Batches<'a, C> {
+    c: &'a mut C,
+    target: &'a str,
+    empty: u32,
+    out: &'a mut dyn FnMut(&str),
+}
+
+impl<C: Counter> Visit for Batches<'_, C> {
+    fn visit<P: Pipeline>(&mut self) -> bool {
+        batch::<P, C>(self.c, self.target, self.empty, self.out)
+    }
+}
+
+/// Every batch: every pipeline of [`each_pipeline`]; the `overhead` line first, then `done`.
 /// Returns whether every count was valid.
 pub fn run<C: Counter>(c: &mut C, target: &str, formats: Formats, out: &mut dyn FnMut(&str)) -> bool {
     let empty = if C::COUNTS { overhead(c) } else { 0 };
     if C::COUNTS {
         emit(out, format_args!("overhead {} {}", target, empty));
     }
-    let mut ok = every_format::<Aperture, Eig, C>(c, APERTURE, target, empty, formats, out);
-    ok &= every_format::<CurvedBump, Eig, C>(c, CURVED_BUMP, target, empty, formats, out);
-    // The exact eigenvectors: the mode that meets 1 degree on the scene corpus.
-    ok &= every_format::<CurvedBump, Exact, C>(c, CURVED_BUMP_EXACT, target, empty, formats, out);
+    let ok = each_pipeline(&mut Batches { c, target, empty, out: &mut *out }, formats);
     out("done\n");
     ok
 }
