@@ -1,4 +1,22 @@
 //! `footprint eval`: one fragment per JSON line in, one footprint per JSON line out.
+//!
+//! Every input line gets exactly one output line, in input order (blank lines are skipped,
+//! keeping the numbering): its result, or an error record `{"line": N, "error": "..."}`
+//! naming it; either way the lines after it are evaluated as usual. A line fails when it
+//! is not UTF-8, is not a valid fragment by the rules of [`parse_line`] (unknown keys,
+//! non-finite numbers, ...), when `--trace` cannot export it, or when its result holds a
+//! number that is not finite (the plain f64 reference overflows or underflows where the
+//! core's formats rescale; the core itself prints a value beyond f64's range as
+//! +-f64::MAX). Any finite f64 is accepted in every field: the conversion rescales each
+//! vector by an exact power of two (`convert::block`).
+//!
+//! The backstop: evaluating one line runs under `std::panic::catch_unwind`, so a panic (a
+//! bug: the core and the conversion are meant never to panic) becomes that line's error
+//! record, `internal error: ...`, not the end of the stream. The panic hook is left as it
+//! is: the default hook still prints the message and its location on stderr, for the bug
+//! report; the `eval_bytes` fuzz target's hook (libFuzzer's) aborts on it, so fuzzing still
+//! reports such a panic as a crash. Only an I/O error (reading the input, writing the
+//! output) ends the stream. [`run`] returns how many lines failed (`eval` then exits 1).
 
 use crate::formats::{self, Format, TableMode};
 use crate::fragment::{BumpF64, FootprintF64, FragmentF64};
@@ -153,41 +171,116 @@ pub fn output_json(fp: &FootprintF64) -> serde_json::Value {
     })
 }
 
+/// The output line of a footprint, or an error when one of its numbers is not finite (JSON
+/// has no such numbers: serde_json would print `null`).
+pub fn checked_output(fp: &FootprintF64, engine: Engine) -> Result<serde_json::Value, String> {
+    let fields: [(&str, &[f64]); 5] =
+        [("uv", &fp.uv), ("k", &fp.k), ("axes", &fp.axes), ("major", &fp.major), ("lod", &[fp.lod])];
+    for (name, values) in fields {
+        if let Some(x) = values.iter().find(|x| !x.is_finite()) {
+            let why = match engine {
+                Engine::Reference => "the plain f64 reference overflowed or underflowed (the core formats rescale)",
+                _ => "internal error (a bug; please report it)",
+            };
+            return Err(format!("the result is not finite ({name} holds {x}): {why}"));
+        }
+    }
+    Ok(output_json(fp))
+}
+
+/// The output of one (non-blank, UTF-8) input line: its result or its error.
+pub fn answer(line: &str, engine: Engine) -> Result<serde_json::Value, String> {
+    let parsed = parse_line(line)?;
+    match engine {
+        Engine::Trace(format, table) => crate::vectors::trace_fragment(&parsed.fragment, parsed.effects, format, table),
+        _ => checked_output(&evaluate(&parsed, engine), engine),
+    }
+}
+
+/// A panic's message, as far as its payload tells.
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> &str {
+    payload
+        .downcast_ref::<&str>()
+        .copied()
+        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
+        .unwrap_or("(no message)")
+}
+
 /// Runs `eval` over `input`, writing one line per input line (blank lines are skipped,
-/// keeping the numbering). Returns how many lines failed.
-pub fn run(input: impl BufRead, mut output: impl Write, engine: Engine) -> std::io::Result<usize> {
+/// keeping the numbering). Returns how many lines failed. See the module doc.
+pub fn run(input: impl BufRead, output: impl Write, engine: Engine) -> std::io::Result<usize> {
+    run_with(input, output, |line| answer(line, engine))
+}
+
+/// [`run`] with `answer` computing each line's output: the loop, its error records and
+/// the panic backstop.
+pub fn run_with(
+    input: impl BufRead,
+    mut output: impl Write,
+    answer: impl Fn(&str) -> Result<serde_json::Value, String>,
+) -> std::io::Result<usize> {
     let mut failed = 0;
     for (i, bytes) in input.split(b'\n').enumerate() {
         let bytes = bytes?;
-        let parsed = std::str::from_utf8(&bytes).map_err(|e| format!("not UTF-8: {e}"));
-        let line = match parsed {
+        let out = match std::str::from_utf8(&bytes) {
             Ok(l) if l.trim().is_empty() => continue,
-            Ok(l) => l.trim_end_matches('\r'),
-            Err(e) => {
-                failed += 1;
-                writeln!(output, "{}", serde_json::json!({"line": i + 1, "error": e}))?;
-                continue;
+            Ok(l) => {
+                let line = l.trim_end_matches('\r');
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| answer(line))).unwrap_or_else(|payload| {
+                    Err(format!("internal error (a bug; please report it): panicked: {}", panic_message(&*payload)))
+                })
             }
+            Err(e) => Err(format!("not UTF-8: {e}")),
         };
-        let out = match parse_line(line) {
-            Ok(parsed) => match engine {
-                Engine::Trace(format, table) => {
-                    crate::vectors::trace_fragment(&parsed.fragment, parsed.effects, format, table).unwrap_or_else(
-                        |e| {
-                            failed += 1;
-                            serde_json::json!({"line": i + 1, "error": e})
-                        },
-                    )
-                }
-                _ => output_json(&evaluate(&parsed, engine)),
-            },
-            Err(e) => {
-                failed += 1;
-                serde_json::json!({"line": i + 1, "error": e})
-            }
-        };
+        let out = out.unwrap_or_else(|e| {
+            failed += 1;
+            serde_json::json!({"line": i + 1, "error": e})
+        });
         writeln!(output, "{out}")?;
     }
     output.flush()?;
     Ok(failed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A panic while answering one line is that line's error record; the lines after it
+    /// are answered, and the count of failures includes it.
+    #[test]
+    fn a_panic_is_one_line_error_and_the_stream_goes_on() {
+        let input: &[u8] = b"first\n\nboom\nnot\xffutf8\nlast\n";
+        let mut out = Vec::new();
+        let failed = run_with(input, &mut out, |line| {
+            assert!(line != "boom", "the test's panic");
+            Ok(serde_json::json!({ "echo": line }))
+        })
+        .unwrap();
+        let lines: Vec<serde_json::Value> =
+            String::from_utf8(out).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+        assert_eq!(failed, 2);
+        assert_eq!(lines.len(), 4, "{lines:?}");
+        assert_eq!(lines[0], serde_json::json!({"echo": "first"}));
+        assert_eq!(lines[1]["line"], 3);
+        let error = lines[1]["error"].as_str().unwrap();
+        assert!(error.starts_with("internal error") && error.contains("the test's panic"), "{error}");
+        assert_eq!(lines[2]["line"], 4);
+        assert!(lines[2]["error"].as_str().unwrap().starts_with("not UTF-8"));
+        assert_eq!(lines[3], serde_json::json!({"echo": "last"}));
+    }
+
+    /// A result with a number JSON cannot hold is an error naming the field, not `null`.
+    #[test]
+    fn non_finite_results_are_errors() {
+        let mut fp = reference::footprint(&FragmentF64::new(DVec3::NEG_Z, DVec3::Z));
+        assert!(checked_output(&fp, Engine::Reference).is_ok());
+        fp.k[1] = f64::NAN;
+        let e = checked_output(&fp, Engine::Reference).unwrap_err();
+        assert!(e.contains("k holds NaN") && e.contains("reference"), "{e}");
+        fp.k[1] = 0.0;
+        fp.lod = f64::INFINITY;
+        let e = checked_output(&fp, Engine::Core(Format::F64, TableMode::Exact)).unwrap_err();
+        assert!(e.contains("lod holds inf") && e.contains("internal error"), "{e}");
+    }
 }
