@@ -136,3 +136,58 @@ pub fn effect_sets() -> impl Strategy<Value = EffectSet> {
         rotation,
     })
 }
+
+/// `x * 2^k` for k in [-1074, 1023], in two exact steps (one rounding, at a subnormal).
+fn times_pow2(x: f64, k: i32) -> f64 {
+    x * 2f64.powi(k / 2) * 2f64.powi(k - k / 2)
+}
+
+/// Finite f64s over the whole range, +-0 and subnormals included: uniform over the bit
+/// patterns of finite doubles (so mostly huge or tiny), the subnormals alone (rare among
+/// all bit patterns), the ends of the range, and scene-like magnitudes. For robustness
+/// properties: the accuracy properties keep [`fragments`], whose bounds assume sane inputs.
+pub fn finite_f64() -> impl Strategy<Value = f64> {
+    let signed = |(bits, negative): (u64, bool)| f64::from_bits(bits | u64::from(negative) << 63);
+    prop_oneof![
+        4 => (0u64..0x7ff0_0000_0000_0000, any::<bool>()).prop_map(signed),
+        1 => (0u64..1 << 52, any::<bool>()).prop_map(signed),
+        1 => prop::sample::select(vec![0.0, -0.0, 5e-324, -5e-324, f64::MIN_POSITIVE, f64::MAX, -f64::MAX, 1.0, -1.0]),
+        2 => (-1.0..1.0f64, -6.0..6.0f64).prop_map(|(x, e)| x * 10f64.powf(e)),
+    ]
+}
+
+/// Vectors over the whole range: independent [`finite_f64`] components (mixed magnitudes in
+/// one vector), a uniform direction scaled by any power of two, or zero.
+pub fn finite_vector() -> impl Strategy<Value = DVec3> {
+    prop_oneof![
+        4 => [finite_f64(), finite_f64(), finite_f64()].prop_map(DVec3::from_array),
+        4 => ([-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64], -1074i32..=1023)
+            .prop_map(|(x, k)| DVec3::from_array(x.map(|c| times_pow2(c, k)))),
+        1 => Just(DVec3::ZERO),
+    ]
+}
+
+/// Fragments whose every number is any finite f64 (each vector from [`finite_vector`],
+/// independently: mixed magnitudes inside one group), with random effects, any face size
+/// and anisotropy the command line accepts, and any positive pixel radius; rotations are
+/// rotations (anything else is an input error).
+pub fn whole_range_fragments() -> impl Strategy<Value = FragmentF64> {
+    let view = (finite_vector(), finite_vector(), finite_vector());
+    let normal = (finite_vector(), prop::option::of((finite_vector(), finite_vector())));
+    let bump =
+        prop::option::of((finite_vector(), [finite_f64(), finite_f64()], [finite_f64(), finite_f64(), finite_f64()]));
+    let extras = (prop::option::of(rotation()), 1u32..=31, 0u32..=31, finite_f64());
+    (view, normal, bump, extras).prop_map(|((v, dv_dx, dv_dy), (n, dn), bump, (rotation, fs, aniso, rho))| {
+        let mut f = FragmentF64::new(v, n);
+        (f.dv_dx, f.dv_dy) = (dv_dx, dv_dy);
+        if let Some((dn_dx, dn_dy)) = dn {
+            (f.dn_dx, f.dn_dy) = (dn_dx, dn_dy);
+        }
+        f.bump = bump.map(|(h, b, rough)| BumpF64 { h, b, rough });
+        f.rotation = rotation;
+        f.face_size = 1 << fs;
+        f.max_aniso = 1 << aniso;
+        f.pixel_radius = if rho == 0.0 { 5e-324 } else { rho.abs() };
+        f
+    })
+}

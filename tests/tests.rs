@@ -10,3 +10,4 @@ mod reduced;
 mod reference_agreement;
 mod scenes;
 mod stability;
+mod whole_range;
