@@ -319,6 +319,18 @@ fn scaling_a_group_near_f64_max_changes_no_bit() {
     }
 }
 
+/// f64::MAX written out in full (`format!("{}", f64::MAX)`, 309 digits) is a finite f64 and
+/// must be accepted. Fails today: serde_json without `float_roundtrip` computes it as
+/// 17976931348623157 * 10^292, which overflows: "number out of range".
+#[test]
+#[ignore = "serde_json's default float parsing is not exact (float_roundtrip is off)"]
+fn f64_max_written_out_in_full_is_accepted() {
+    let lines = [format!(r#"{{"v":[0,0,-1],"n":[0,0,{}]}}"#, f64::MAX), r#"{"v":[0,0,-1],"n":[0,0,1]}"#.to_string()];
+    let (code, out) = eval(&[], &lines);
+    assert_eq!((code, out.len()), (0, 2), "{out:?}");
+    assert_eq!(out[0], out[1]);
+}
+
 /// A group whose true footprint is beyond any format (v subnormal, dv/dx near f64::MAX)
 /// saturates and says so in every format; the f64 reference cannot represent it either and
 /// answers with an error record naming the line; the next line is answered as usual.
