@@ -114,9 +114,7 @@ impl Eigenvectors for Exact {
         } else {
             [math::sum(&[q, d.neg()], flags).scaled(-1), shape.b.term(0)]
         };
-        let v = math::normalise(v, flags);
-        let len = math::sqrt_term(math::dot(&v, &v, flags), flags);
-        core::array::from_fn(|i| math::to_plain(&math::div(v.term(i), &len, flags), flags)[0])
+        math::unit(v, flags)
     }
 }
 

@@ -25,14 +25,14 @@ pub fn cross<S: Scalar>(a: &Vec3<S>, b: &Vec3<S>, flags: &mut Flags) -> [Term<S>
 
 /// Whether h is too close to parallel to n for a frame (method.md 2b, `frame_fallback`):
 /// `|h x n|^2 <= 2^-20 |h|^2 |n|^2`, with `h x n` rounded once and the comparison exact.
-/// h = 0 counts as parallel.
-pub fn is_parallel<S: Scalar>(h: &Vec3<S>, n: &Vec3<S>, flags: &mut Flags) -> bool {
+/// h = 0 counts as parallel. Returns the rounded `h x n` too, which the frame reuses.
+pub fn is_parallel<S: Scalar>(h: &Vec3<S>, n: &Vec3<S>, flags: &mut Flags) -> (bool, Vec3<S>) {
     let c = math::normalise(cross(h, n, flags), flags);
     let cc = math::dot(&c, &c, flags);
     let hh = math::real(math::dot(h, h, flags), flags);
     let nn = math::real(math::dot(n, n, flags), flags);
     let bound = math::product_of(&hh, 0, &nn, 0).scaled(-20);
-    math::cmp_terms(cc, bound).is_le()
+    (math::cmp_terms(cc, bound).is_le(), c)
 }
 
 /// The fallback main direction: the axis of n's smallest |component|, ties x over y over z.
@@ -64,13 +64,13 @@ pub fn fallback_direction<S: Scalar>(n: &Vec3<S>) -> Vec3<S> {
 /// parallel to n by [`is_parallel`]. Rounding: cross products exact, then rounded once;
 /// lengths are floor square roots of exact sums; quotients truncate.
 pub fn local_frame<S: Scalar>(n: &Vec3<S>, h: &Vec3<S>, flags: &mut Flags) -> Frame<S> {
-    let h = if is_parallel(h, n, flags) {
-        flags.insert(Flags::FRAME_FALLBACK);
-        fallback_direction(n)
-    } else {
-        *h
+    let c = match is_parallel(h, n, flags) {
+        (true, _) => {
+            flags.insert(Flags::FRAME_FALLBACK);
+            math::normalise(cross(&fallback_direction(n), n, flags), flags)
+        }
+        (false, c) => c,
     };
-    let c = math::normalise(cross(&h, n, flags), flags);
     let c_len = math::sqrt_term(math::dot(&c, &c, flags), flags);
     let e1 = unit(&c, &c_len, flags);
     let n_len = math::sqrt_term(math::dot(n, n, flags), flags);

@@ -312,6 +312,31 @@ pub fn sqrt_term<S: Scalar>(t: Term<S>, flags: &mut Flags) -> Real<S> {
     Block { mantissa: [root], exp: S::Exp::new(t.exp.get().saturating_sub(shift) / 2) }.normalised(flags)
 }
 
+/// `x / |x|` as plain values (a unit vector; zero stays zero). Fixed point normalises the
+/// terms together, takes the floor root of the exact squared length and truncates each
+/// quotient. Floats first divide by the largest |component|, so that the squared length lies
+/// in [1, N] and neither under- nor overflows whatever the scale of x (an overflowed, infinite
+/// component counts as the largest: the quotients are clamped to [-1, 1]).
+pub fn unit<S: Scalar, const N: usize>(x: [Term<S>; N], flags: &mut Flags) -> [S; N] {
+    if !S::Exp::CARRIED {
+        let magnitude = |w: S::Wide| if w < S::WIDE_ZERO { S::wide_neg(w) } else { w };
+        let top = x.iter().map(|t| magnitude(t.wide)).fold(S::WIDE_ZERO, |m, w| if w > m { w } else { m });
+        if top == S::WIDE_ZERO {
+            return [S::ZERO; N];
+        }
+        let top = Block::plain([S::round(top, 0).0]);
+        let one = S::from_q62(1 << 62);
+        let minus_one = one.neg().0;
+        let clamp = |q: S| if q > one { one } else if q < minus_one { minus_one } else { q };
+        let u: Block<S, N> = Block::plain(core::array::from_fn(|i| clamp(div(x[i], &top, flags).m())));
+        let len = sqrt_term(dot(&u, &u, flags), flags);
+        return core::array::from_fn(|i| div(u.term(i), &len, flags).m());
+    }
+    let v = normalise(x, flags);
+    let len = sqrt_term(dot(&v, &v, flags), flags);
+    core::array::from_fn(|i| to_plain(&div(v.term(i), &len, flags), flags)[0])
+}
+
 /// Exact comparison of two terms' values.
 pub fn cmp_terms<S: Scalar>(a: Term<S>, b: Term<S>) -> Ordering {
     if !S::Exp::CARRIED {

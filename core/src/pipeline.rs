@@ -123,11 +123,13 @@ pub fn degenerate<S: Scalar>(face_size_log2: u32, flags: Flags) -> Footprint<S> 
 
 /// Whether every mantissa of every input block is finite (always, in fixed point).
 fn inputs_finite<S: Scalar>(f: &Fragment<S>) -> bool {
+    // Without short cuts: one pass the compiler can vectorise (and drops in fixed point).
     let vectors = [&f.v, &f.dv_dx, &f.dv_dy, &f.n, &f.dn_dx, &f.dn_dy, &f.h, &f.rough];
-    vectors.iter().all(|b| b.mantissa.iter().all(|m| m.is_finite()))
-        && f.b.mantissa.iter().all(|m| m.is_finite())
-        && f.pixel_radius.m().is_finite()
-        && f.rotation.iter().flatten().all(|m| m.is_finite())
+    let finite = |ok: bool, m: &S| ok & m.is_finite();
+    vectors.iter().flat_map(|b| b.mantissa.iter()).fold(true, finite)
+        & f.b.mantissa.iter().fold(true, finite)
+        & f.pixel_radius.m().is_finite()
+        & f.rotation.iter().flatten().fold(true, finite)
 }
 
 /// The footprint of one fragment (method.md section 2) with effect set `E` and eigenvector

@@ -381,23 +381,28 @@ macro_rules! impl_float {
             const WIDE_ZERO: $raw = 0.0;
             const IS_FIXED: bool = false;
 
+            #[inline]
             fn from_q62(bits: i64) -> Self {
                 let $v: $raw = $q62(bits);
                 $make
             }
+            #[inline]
             fn saturated(negative: bool) -> Self {
                 let $v = if negative { <$raw>::MIN } else { <$raw>::MAX };
                 $make
             }
+            #[inline]
             fn is_finite(self) -> bool {
                 let $x = self;
                 ($get).is_finite()
             }
+            #[inline]
             fn neg(self) -> (Self, bool) {
                 let $x = self;
                 let $v = -($get);
                 ($make, false)
             }
+            #[inline]
             fn mul_wide(a: Self, b: Self) -> $raw {
                 let lhs = {
                     let $x = a;
@@ -409,6 +414,7 @@ macro_rules! impl_float {
                 };
                 lhs * rhs
             }
+            #[inline]
             fn widen(a: Self) -> $raw {
                 let $x = a;
                 $get
@@ -417,6 +423,7 @@ macro_rules! impl_float {
             fn wide_add(a: $raw, b: $raw) -> ($raw, bool) {
                 (a + b, false)
             }
+            #[inline]
             fn wide_neg(a: $raw) -> $raw {
                 -a
             }
@@ -438,10 +445,12 @@ macro_rules! impl_float {
                 let $v = w;
                 ($make, sat)
             }
+            #[inline]
             fn sqrt(a: $raw) -> (Self, bool) {
                 let $v: $raw = if a > 0.0 { $sqrt(a) } else { 0.0 };
                 ($make, false)
             }
+            #[inline]
             fn div(num: $raw, b: Self) -> Option<(Self, bool)> {
                 let $x = b;
                 let den = $get;
@@ -452,6 +461,7 @@ macro_rules! impl_float {
                 let $v = q;
                 Some(($make, sat))
             }
+            #[inline]
             fn log2(m: Self) -> Self {
                 let $x = m;
                 let arg = $get;
@@ -537,6 +547,17 @@ fn q62_to_f32(bits: i64) -> f32 {
     q30 as i32 as f32 * (1.0 / 1_073_741_824.0)
 }
 
+/// `a / b` by micromath's fast reciprocal of b's significand in [1/2, 1) and an exact
+/// power of two (the range micromath's 12.5 % is rated on; its bit trick overflows for
+/// |b| >= 2^127). A non-finite b divides plainly.
+fn fast_div(a: f32, b: f32) -> f32 {
+    if !b.is_finite() {
+        return a / b;
+    }
+    let (m, e) = libm::frexpf(b);
+    (a * micromath::F32Ext::inv(m)).times_pow2(-e)
+}
+
 /// micromath's fast `log2` on the significand in [1/2, 1), plus the exponent from the bits
 /// (micromath's approximation is kept to the range it was rated on).
 fn fast_log2(x: f32) -> f32 {
@@ -551,5 +572,5 @@ impl_float!(f32, f32, "f32", |x| x, |v| v,
     sqrt: libm::sqrtf, div: |a: f32, b: f32| a / b, log2: libm::log2f,
     frexp: libm::frexpf, q62: q62_to_f32);
 impl_float!(F32Fast, f32, "f32fast", |x| x.0, |v| F32Fast(v),
-    sqrt: micromath::F32Ext::sqrt, div: |a: f32, b: f32| a * micromath::F32Ext::inv(b),
+    sqrt: micromath::F32Ext::sqrt, div: fast_div,
     log2: fast_log2, frexp: libm::frexpf, q62: q62_to_f32);

@@ -20,14 +20,16 @@ pub trait HostScalar: Scalar {
     fn from_f64(x: f64) -> (Self, bool);
     /// The value as f64 (exact for every format here but `F32Fast`'s and f32's rounding).
     fn to_f64(self) -> f64;
-    /// Floats: the exponent `e` at which values `m 2^e`, m in [1/2, 1), are the smallest
-    /// normal ones (`MIN_EXP`); where a group's range exceeds the format's, a vector that
-    /// would underflow to zero is held there instead (see [`group`]). Fixed point: unused.
-    const MIN_NORMAL_EXP: i32 = 0;
+    /// Floats: log2 of the widest ratio a group's base vector (v or n_I) may lie below the
+    /// group's largest component; a smaller base is held there (see [`group`]). A quarter of
+    /// the format's exponent range below 1, so that the fourth powers the pipeline forms (the
+    /// squares of D, whose entries grow as 1/ratio, and det K) stay inside it. Fixed point:
+    /// unused (every vector has its own exponent).
+    const GROUP_RANGE_LOG2: i32 = 0;
 }
 
 impl HostScalar for f64 {
-    const MIN_NORMAL_EXP: i32 = f64::MIN_EXP;
+    const GROUP_RANGE_LOG2: i32 = -f64::MIN_EXP / 4;
     fn from_f64(x: f64) -> (Self, bool) {
         (x, false)
     }
@@ -37,19 +39,30 @@ impl HostScalar for f64 {
 }
 
 impl HostScalar for f32 {
-    const MIN_NORMAL_EXP: i32 = f32::MIN_EXP;
+    const GROUP_RANGE_LOG2: i32 = -f32::MIN_EXP / 4;
     fn from_f64(x: f64) -> (Self, bool) {
-        (x as f32, false)
+        to_f32(x)
     }
     fn to_f64(self) -> f64 {
         self as f64
     }
 }
 
+/// `x` rounded to f32; a finite value beyond f32's range saturates to +-f32::MAX (`true`).
+fn to_f32(x: f64) -> (f32, bool) {
+    let v = x as f32;
+    if v.is_infinite() && x.is_finite() {
+        (if x < 0.0 { f32::MIN } else { f32::MAX }, true)
+    } else {
+        (v, false)
+    }
+}
+
 impl HostScalar for F32Fast {
-    const MIN_NORMAL_EXP: i32 = f32::MIN_EXP;
+    const GROUP_RANGE_LOG2: i32 = -f32::MIN_EXP / 4;
     fn from_f64(x: f64) -> (Self, bool) {
-        (F32Fast(x as f32), false)
+        let (v, sat) = to_f32(x);
+        (F32Fast(v), sat)
     }
     fn to_f64(self) -> f64 {
         self.0 as f64
@@ -97,32 +110,40 @@ pub fn block<S: HostScalar, const N: usize>(x: [f64; N], flags: &mut Flags) -> B
     Block::from_parts(mantissa, exp)
 }
 
-/// A scale-free input group (method.md section 1: scaling the whole group changes nothing):
-/// in fixed point each vector its own block ([`block`]); in floats, which carry no block
-/// exponent, every vector scaled by the one power of two that puts the group's largest
-/// |component| in [1/2, 1) (exact), then rounded into the format. A group whose range
-/// exceeds the float's (a nonzero vector that would round to zero, e.g. v at 1e-300 beside
-/// dv/dx at 1e300) is held at the smallest normal magnitude instead, and flagged `saturated`:
-/// the float analogue of a value too large to hold (decision 37).
+/// A scale-free input group (method.md section 1: scaling the whole group changes nothing),
+/// its base vector (v or n_I) first: in fixed point each vector its own block ([`block`]);
+/// in floats, which carry no block exponent, every vector scaled by the one power of two
+/// that puts the group's largest |component| in [1/2, 1) (exact), then rounded into the
+/// format. A base vector more than 2^[`HostScalar::GROUP_RANGE_LOG2`] below the group's
+/// largest component (v at 1e-300 beside dv/dx at 1e300: a range beyond the float's) is
+/// held at that ratio, direction kept, and flagged `saturated`, the float analogue of a
+/// value too large to hold (decision 37); derivatives that small may round away, as any
+/// rounding of a term too small to count.
 pub fn group<S: HostScalar, const N: usize, const G: usize>(x: [[f64; N]; G], flags: &mut Flags) -> [Block<S, N>; G] {
     if <S::Exp as Exponent>::CARRIED {
         return x.map(|v| block(v, flags));
     }
-    let top = x.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
-    let exp = if top == 0.0 || !top.is_finite() { 0 } else { libm::frexp(top).1 };
-    x.map(|v| {
-        let mut shift = -exp;
-        let converts = |shift: i32| v.map(|c| S::from_f64(libm::scalbn(c, shift)));
-        let mut m = converts(shift);
-        if v.iter().any(|c| *c != 0.0) && m.iter().all(|(c, _)| *c == S::ZERO) {
-            let top = v.iter().fold(0.0f64, |t, c| t.max(c.abs()));
-            shift = S::MIN_NORMAL_EXP - libm::frexp(top).1;
-            m = converts(shift);
+    let largest = |v: &[f64; N]| v.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+    let top = x.iter().map(largest).fold(0.0f64, f64::max);
+    if top == 0.0 || !top.is_finite() {
+        return x.map(|v| Block::plain(v.map(|c| S::from_f64(c).0)));
+    }
+    let exp = libm::frexp(top).1;
+    let mut x = x;
+    if let Some(base) = x.first_mut() {
+        let base_top = largest(base);
+        let floor = libm::scalbn(top, -S::GROUP_RANGE_LOG2);
+        if base_top != 0.0 && base_top < floor {
+            let raise = exp - S::GROUP_RANGE_LOG2 - libm::frexp(base_top).1;
+            *base = base.map(|c| libm::scalbn(c, raise));
             flags.insert(Flags::SATURATED);
         }
-        Block::plain(m.map(|(c, sat)| {
+    }
+    x.map(|v| {
+        Block::plain(v.map(|c| {
+            let (m, sat) = S::from_f64(libm::scalbn(c, -exp));
             flags.raise_if(sat, Flags::SATURATED);
-            c
+            m
         }))
     })
 }

@@ -305,11 +305,10 @@ fn scaling_a_group_to_the_ends_of_f64_changes_no_bit() {
 
 /// The group scaled by 2^1013 (its largest entry near f64::MAX) through the command line:
 /// the same output as unscaled, as [`scaling_a_group_to_the_ends_of_f64_changes_no_bit`]
-/// finds for 2^-1070. Fails today: serde_json without its `float_roundtrip` feature reads
-/// the shortest decimal of e.g. 800 * 2^1013 (7.022238808055922e307) one ulp off, so the
-/// core sees another fragment.
+/// finds for 2^-1070. serde_json without its `float_roundtrip` feature (now on) read the
+/// shortest decimal of e.g. 800 * 2^1013 (7.022238808055922e307) one ulp off, so the core
+/// saw another fragment.
 #[test]
-#[ignore = "serde_json's default float parsing is not exact (float_roundtrip is off)"]
 fn scaling_a_group_near_f64_max_changes_no_bit() {
     let lines = [scaled_line(0, 0, 0), scaled_line(1013, 1013, 1013)];
     for format in Format::ALL {
@@ -320,10 +319,9 @@ fn scaling_a_group_near_f64_max_changes_no_bit() {
 }
 
 /// f64::MAX written out in full (`format!("{}", f64::MAX)`, 309 digits) is a finite f64 and
-/// must be accepted. Fails today: serde_json without `float_roundtrip` computes it as
+/// must be accepted. serde_json without `float_roundtrip` (now on) computed it as
 /// 17976931348623157 * 10^292, which overflows: "number out of range".
 #[test]
-#[ignore = "serde_json's default float parsing is not exact (float_roundtrip is off)"]
 fn f64_max_written_out_in_full_is_accepted() {
     let lines = [format!(r#"{{"v":[0,0,-1],"n":[0,0,{}]}}"#, f64::MAX), r#"{"v":[0,0,-1],"n":[0,0,1]}"#.to_string()];
     let (code, out) = eval(&[], &lines);
