@@ -13,9 +13,9 @@ use crate::hard;
 use crate::reference;
 use crate::render::{self, Params};
 use footprint_core::eigen::Eigenvectors;
-use footprint_core::{with_effects, EffectSet, Flags};
+use footprint_core::{with_effects, EffectSet, Effects, Flags, Fragment, Scalar};
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The effect sets of the study: each adds one stage to the previous.
 pub const EFFECT_SETS: [(&str, EffectSet); 4] = [
@@ -285,66 +285,210 @@ fn draw<DB: plotters::prelude::DrawingBackend>(
     Ok(())
 }
 
-/// The loop `footprint cost` runs under callgrind: `count` evaluations of a fixed batch of
-/// 64 random fragments, converted to the format before the loop.
+/// The fragments whose cost is measured (by `footprint cost` under callgrind and by the
+/// criterion bench): 64 random fragments of `effects` from seed 5.
+pub fn cost_fragments(effects: EffectSet) -> Vec<FragmentF64> {
+    corpus::random_fragments(5, 64, effects)
+}
+
+/// What `footprint cost` runs under callgrind: [`cost_fragments`] converted to the format,
+/// then [`measured`] over `count` of them (cycling). Only [`measured`] is counted.
 pub fn cost_loop(format: Format, mode: TableMode, effects: EffectSet, count: usize) {
     fn inner<S: HostScalar, V: Eigenvectors>(effects: EffectSet, count: usize) {
-        let frags: Vec<_> =
-            corpus::random_fragments(5, 64, effects).iter().map(|f| convert::fragment::<S>(f).0).collect();
-        for i in 0..count {
-            let f = &frags[i % frags.len()];
-            with_effects!(effects, E => { std::hint::black_box(footprint_core::footprint::<S, E, V>(std::hint::black_box(f))); });
-        }
+        let frags: Vec<Fragment<S>> = cost_fragments(effects).iter().map(|f| convert::fragment::<S>(f).0).collect();
+        with_effects!(effects, E => measured::<S, E, V>(&frags, count))
     }
     crate::with_format!(format, S => crate::with_table!(mode, V => inner::<S, V>(effects, count)))
 }
 
-/// Instructions per fragment of a configuration: callgrind's instruction count of
-/// `footprint cost` at two loop counts, differenced (so start-up and set-up cancel).
-/// `None` if valgrind is not there.
-pub fn instructions(format: Format, mode: TableMode, effects: &str) -> Option<f64> {
-    let exe = std::env::current_exe().ok()?;
-    let run = |count: usize| -> Option<f64> {
-        let out = std::process::Command::new("valgrind")
-            .args(["--tool=callgrind", "--callgrind-out-file=/dev/null"])
-            .arg(&exe)
-            .args(["cost", format.name(), &mode.name(), effects, &count.to_string()])
-            .output()
-            .ok()?;
-        let text = String::from_utf8_lossy(&out.stderr);
-        let line = text.lines().find(|l| l.contains("Collected :"))?;
-        line.rsplit(':').next()?.trim().parse().ok()
-    };
-    let (a, b) = (run(64)?, run(320)?);
-    Some((b - a) / 256.0)
+/// The measured loop: the pipeline alone on fragments converted before it, `count` calls.
+/// Callgrind counts only what runs inside this function ([`MEASURED`]).
+#[inline(never)]
+pub fn measured<S: Scalar, E: Effects, V: Eigenvectors>(frags: &[Fragment<S>], count: usize) {
+    for f in frags.iter().cycle().take(count) {
+        std::hint::black_box(footprint_core::footprint::<S, E, V>(std::hint::black_box(f)));
+    }
 }
 
-/// Callgrind's per-function instruction counts (self cost, top 15) of one configuration's
-/// loop, as callgrind_annotate prints them; `None` without valgrind.
-pub fn per_function(format: Format, mode: TableMode, effects: &str) -> Option<String> {
-    let exe = std::env::current_exe().ok()?;
-    let file = std::env::temp_dir().join(format!("footprint-callgrind-{}.out", std::process::id()));
-    let status = std::process::Command::new("valgrind")
-        .args(["--tool=callgrind", "--quiet"])
-        .arg(format!("--callgrind-out-file={}", file.display()))
-        .arg(&exe)
-        .args(["cost", format.name(), &mode.name(), effects, "2000"])
-        .status()
-        .ok()?;
-    let out = std::process::Command::new("callgrind_annotate").arg(&file).output().ok();
-    let _ = std::fs::remove_file(&file);
-    if !status.success() {
-        return None;
+/// Where callgrind writes no profile.
+const NULL: &str = "/dev/null";
+
+/// Callgrind's `--toggle-collect` pattern naming [`measured`].
+const MEASURED: &str = "footprint_sim::accuracy::measured*";
+
+/// The binary whose `footprint cost` loop is measured, and how it was built.
+pub struct CostBuild {
+    /// The executable.
+    pub exe: PathBuf,
+    /// What it is, for the study's report.
+    pub description: String,
+}
+
+/// The cargo profile overrides of the measurement build: the release profile with one
+/// codegen unit and fat LTO, as the firmware is built. Without them the core's
+/// non-generic leaves (the float formats' `Scalar::round` and `wide_lead`, `shift_i128`,
+/// libm's `scalbnf` and `frexpf`) stay calls from the pipeline monomorphised in this crate.
+pub const MEASUREMENT_PROFILE: [(&str, &str); 2] =
+    [("CARGO_PROFILE_RELEASE_LTO", "fat"), ("CARGO_PROFILE_RELEASE_CODEGEN_UNITS", "1")];
+
+impl CostBuild {
+    /// This very binary (the quick study: CI measures the build it tests).
+    pub fn this() -> Result<Self, String> {
+        let exe = std::env::current_exe().map_err(|e| format!("current_exe: {e}"))?;
+        let profile =
+            if cfg!(debug_assertions) { "with debug assertions: the test or dev profile" } else { "optimised" };
+        Ok(CostBuild {
+            description: format!("this binary ({}, {profile}; README quotes the measurement build)", exe.display()),
+            exe,
+        })
     }
-    let text = String::from_utf8_lossy(&out?.stdout).into_owned();
-    let lines: Vec<&str> = text
+
+    /// The measurement build: `footprint` built by cargo from this source tree with
+    /// [`MEASUREMENT_PROFILE`] into `target/measure` (the first time takes minutes; later
+    /// cargo finds it up to date).
+    pub fn measurement() -> Result<Self, String> {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap_or(Path::new(".")).to_path_buf();
+        let target = root.join("target/measure");
+        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+        let mut cmd = std::process::Command::new(&cargo);
+        cmd.args(["build", "--release", "--locked", "-p", "footprint-sim", "--bin", "footprint"])
+            .arg("--manifest-path")
+            .arg(root.join("Cargo.toml"))
+            .arg("--target-dir")
+            .arg(&target)
+            .envs(MEASUREMENT_PROFILE);
+        let settings: Vec<String> = MEASUREMENT_PROFILE.iter().map(|(k, v)| format!("{k}={v}")).collect();
+        let shown = format!(
+            "{} cargo build --release -p footprint-sim --bin footprint --target-dir {}",
+            settings.join(" "),
+            target.display()
+        );
+        eprintln!("footprint accuracy: the measurement build: {shown}");
+        let status = cmd.status().map_err(|e| format!("{}: {e}", Path::new(&cargo).display()))?;
+        if !status.success() {
+            return Err(format!("the measurement build failed: {shown}"));
+        }
+        Ok(CostBuild {
+            exe: target.join("release/footprint"),
+            description: format!(
+                "the measurement build (release profile, lto = \"fat\", codegen-units = 1: `{shown}`)"
+            ),
+        })
+    }
+}
+
+/// Whether valgrind runs here.
+pub fn valgrind_present() -> bool {
+    std::process::Command::new("valgrind").arg("--version").output().is_ok_and(|o| o.status.success())
+}
+
+/// Callgrind's count of the instructions executed inside [`measured`] for `count` fragments
+/// of a configuration, run by `build`; the profile goes to `profile` (`/dev/null`: none).
+fn collected(
+    build: &CostBuild,
+    format: Format,
+    mode: TableMode,
+    effects: &str,
+    count: usize,
+    profile: &Path,
+) -> Result<u64, String> {
+    let out = std::process::Command::new("valgrind")
+        .args(["--tool=callgrind", &format!("--toggle-collect={MEASURED}")])
+        .arg(format!("--callgrind-out-file={}", profile.display()))
+        .arg(&build.exe)
+        .args(["cost", format.name(), &mode.name(), effects, &count.to_string()])
+        .output()
+        .map_err(|e| format!("valgrind: {e}"))?;
+    let text = String::from_utf8_lossy(&out.stderr);
+    let what =
+        format!("callgrind of `{} cost {} {} {effects} {count}`", build.exe.display(), format.name(), mode.name());
+    if !out.status.success() {
+        return Err(format!("{what} failed: {}", text.lines().last().unwrap_or("")));
+    }
+    let n: u64 = text
         .lines()
-        .skip_while(|l| !l.contains("file:function"))
-        .skip(1)
-        .filter(|l| !l.trim().is_empty())
-        .take(15)
-        .collect();
-    Some(lines.join("\n"))
+        .find(|l| l.contains("Collected :"))
+        .and_then(|l| l.rsplit(':').next()?.trim().parse().ok())
+        .ok_or_else(|| format!("{what}: no `Collected` line"))?;
+    if n == 0 {
+        return Err(format!("{what}: nothing collected inside {MEASURED}"));
+    }
+    Ok(n)
+}
+
+/// Instructions per fragment of a configuration: callgrind's count inside [`measured`] at 64
+/// and 320 fragments, differenced (each of the 64 fragments four times; what is not per
+/// fragment cancels). The count at 64 must be 64 times that within a call's worth, or set-up
+/// leaks into the measured loop. `Ok(None)` without valgrind.
+pub fn instructions(build: &CostBuild, format: Format, mode: TableMode, effects: &str) -> Result<Option<f64>, String> {
+    if !valgrind_present() {
+        return Ok(None);
+    }
+    let (a, b) = (
+        collected(build, format, mode, effects, 64, NULL.as_ref())?,
+        collected(build, format, mode, effects, 320, NULL.as_ref())?,
+    );
+    let per = (b as f64 - a as f64) / 256.0;
+    if (a as f64 - 64.0 * per).abs() > 200.0 {
+        return Err(format!(
+            "{} {} {effects}: {a} instructions for 64 fragments but {per:.0} per fragment differenced: the measured loop holds more than the pipeline",
+            format.name(),
+            mode.name()
+        ));
+    }
+    Ok(Some(per))
+}
+
+/// Callgrind's instructions per fragment in each function (self cost, inlined code counted
+/// where it was inlined) inside [`measured`] for `count` fragments of one configuration, the
+/// top 15 with their share; `Ok(None)` without valgrind or callgrind_annotate.
+pub fn per_function(
+    build: &CostBuild,
+    format: Format,
+    mode: TableMode,
+    effects: &str,
+    count: usize,
+) -> Result<Option<String>, String> {
+    if !valgrind_present() {
+        return Ok(None);
+    }
+    let file = std::env::temp_dir().join(format!("footprint-callgrind-{}.out", std::process::id()));
+    let total = collected(build, format, mode, effects, count, &file);
+    let out = std::process::Command::new("callgrind_annotate")
+        .args(["--inclusive=no", "--threshold=100", "--auto=no"])
+        .arg(&file)
+        .output();
+    let _ = std::fs::remove_file(&file);
+    let total = total?;
+    let Ok(out) = out else { return Ok(None) };
+    let sums = function_counts(&String::from_utf8_lossy(&out.stdout));
+    let mut s = format!("{:>12}  function\n", "instr./frag.");
+    for (function, n) in sums.iter().take(15) {
+        let _ =
+            writeln!(s, "{:>12.0}  ({:4.1} %)  {function}", *n as f64 / count as f64, 100.0 * *n as f64 / total as f64);
+    }
+    Ok(Some(s))
+}
+
+/// Self cost per function from `callgrind_annotate --inclusive=no --auto=no`, largest first:
+/// its lines `N (p%)  file:function [object]` come one per function and source file its code
+/// came from (inlining) and are summed per function.
+fn function_counts(annotate: &str) -> Vec<(String, u64)> {
+    let mut sums: Vec<(String, u64)> = Vec::new();
+    let lines = annotate.lines().skip_while(|l| !l.contains("file:function")).skip(2);
+    for line in lines.take_while(|l| !l.trim().is_empty()) {
+        let Some((n, rest)) = line.trim().split_once(' ') else { continue };
+        let Ok(n) = n.replace(',', "").parse::<u64>() else { continue };
+        let rest = rest.split_once(')').map_or(rest, |(_, r)| r).trim();
+        let rest = rest.rsplit_once(" [").map_or(rest, |(f, _)| f);
+        let function = rest.split_once(':').map_or(rest, |(_, f)| f);
+        match sums.iter_mut().find(|(f, _)| f == function) {
+            Some((_, s)) => *s += n,
+            None => sums.push((function.to_string(), n)),
+        }
+    }
+    sums.sort_by(|a, b| b.1.cmp(&a.1));
+    sums
 }
 
 /// The effect set called `name` in [`EFFECT_SETS`].
@@ -361,12 +505,23 @@ pub fn run(quick: bool, out: &Path) -> Result<String, String> {
     let corpus = corpus(2026, count, stride)?;
     let formats: Vec<Format> = Format::ALL.to_vec();
     let tables: Vec<TableMode> = TableMode::ALL.to_vec();
+    // The quick study (CI) measures the binary it runs; the full one, whose figures README
+    // quotes, the measurement build.
+    let build = match (valgrind_present(), quick) {
+        (false, _) => None,
+        (true, true) => Some(CostBuild::this()?),
+        (true, false) => Some(CostBuild::measurement()?),
+    };
+    let cost = |format: Format, mode: TableMode, effects: &str| match &build {
+        Some(b) => instructions(b, format, mode, effects),
+        None => Ok(None),
+    };
     let mut rows = Vec::new();
     // The scene corpus: each scene's own effect set; cost taken at the full set.
     for &format in &formats {
         for &mode in &tables {
             let measured = !quick || mode == TableMode::Table(10) || format == Format::I16f16;
-            let instructions = if measured { instructions(format, mode, "+rotation") } else { None };
+            let instructions = if measured { cost(format, mode, "+rotation")? } else { None };
             rows.push(Row {
                 format,
                 mode,
@@ -383,7 +538,7 @@ pub fn run(quick: bool, out: &Path) -> Result<String, String> {
                 if quick && mode != TableMode::Table(10) {
                     continue;
                 }
-                let instructions = if quick { None } else { instructions(format, mode, name) };
+                let instructions = if quick { None } else { cost(format, mode, name)? };
                 rows.push(Row { format, mode, effects: name, accuracy: accuracy(&frags, format, mode), instructions });
             }
         }
@@ -391,7 +546,7 @@ pub fn run(quick: bool, out: &Path) -> Result<String, String> {
     let scenes: Vec<Row> = rows.iter().filter(|r| r.effects == "scenes").map(clone_row).collect();
     let synthetic: Vec<Row> = rows.iter().filter(|r| r.effects != "scenes").map(clone_row).collect();
     let mut md = String::new();
-    let _ = writeln!(md, "Corpus: {} scene fragments (every {stride}th pixel of each built-in scene at the quick size, each with its scene's effect set), {count} random fragments per effect set plus the hard cases (seed 2026). Instructions per fragment: callgrind on this machine's x86_64 build, the full effect set for scene rows.\n", corpus.scenes.len());
+    let _ = writeln!(md, "Corpus: {} scene fragments (every {stride}th pixel of each built-in scene at the quick size, each with its scene's effect set), {count} random fragments per effect set plus the hard cases (seed 2026). Instructions per fragment: the full effect set for scene rows; {}.\n", corpus.scenes.len(), cost_note(build.as_ref()));
     let _ = writeln!(md, "### Scene corpus\n\n{}", markdown(&scenes));
     match cheapest(&rows) {
         Some(r) => {
@@ -403,14 +558,30 @@ pub fn run(quick: bool, out: &Path) -> Result<String, String> {
         }
     }
     let _ = writeln!(md, "### Random and hard fragments, per effect set\n\n{}", markdown(&synthetic));
-    if let Some(f) = per_function(Format::I16f16, TableMode::Table(10), "+rotation") {
-        let _ = writeln!(md, "### Per-function instructions (callgrind, i16f16, table 10, all effects, 2000 fragments)\n\n```\n{f}\n```\n");
+    let functions = match &build {
+        Some(b) => per_function(b, Format::I16f16, TableMode::Table(10), "+rotation", 2048)?,
+        None => None,
+    };
+    if let Some(f) = functions {
+        let _ = writeln!(md, "### Per-function instructions (callgrind, i16f16, table 10, all effects, 2048 fragments: per fragment, self cost)\n\n```\n{f}```\n");
     }
     let _ = writeln!(md, "### Operations per stage (one fragment, table 10)\n\nCounted by an instrumented format; what any implementation of this representation pays (each rounding is a normalise-and-round of one value).\n\n{}", crate::ops::table());
     crate::imaging::write_atomic(&out.join("accuracy.csv"), csv(&rows).as_bytes())?;
     crate::imaging::write_atomic(&out.join("accuracy.md"), md.as_bytes())?;
     plot(&rows, out)?;
     Ok(md)
+}
+
+/// What the instructions per fragment are, for the report.
+fn cost_note(build: Option<&CostBuild>) -> String {
+    match build {
+        None => "not measured (no valgrind)".to_string(),
+        Some(b) => format!(
+            "callgrind counts of the pipeline alone (`footprint_core::footprint` on 64 fragments converted before the loop; \
+             64 and 320 calls, differenced) in {}",
+            b.description
+        ),
+    }
 }
 
 fn clone_row(r: &Row) -> Row {
@@ -420,5 +591,44 @@ fn clone_row(r: &Row) -> Row {
         effects: r.effects,
         accuracy: r.accuracy.clone(),
         instructions: r.instructions,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::function_counts;
+
+    #[test]
+    fn function_counts_sum_each_function_over_its_source_files() {
+        let annotate = "\
+--------------------------------------------------------------------------------
+95,051,292 (100.0%)  PROGRAM TOTALS
+
+--------------------------------------------------------------------------------
+Ir                   file:function
+--------------------------------------------------------------------------------
+23,973,376 (25.22%)  core/src/scalar.rs:footprint_core::scalar::shift_i128 [/t/footprint]
+ 5,687,296 ( 5.98%)  core/src/math.rs:footprint_core::math::normalise [/t/footprint]
+ 4,855,808 ( 5.11%)  core/src/scalar.rs:footprint_core::math::normalise
+   726,000 ( 0.76%)  /rustc/x/cmp.rs:<core::ops::try_trait::Wrapped<T,A,F> as core::ops::function::FnMut<(A,)>>::call_mut
+         .           host-sim/src/main.rs:footprint::main [/t/footprint]
+
+--------------------------------------------------------------------------------
+-- Auto-annotated source: core/src/math.rs
+--------------------------------------------------------------------------------
+ 5,000,000 (5.00%)  => core/src/math.rs:footprint_core::math::sum (12,288x)
+";
+        let counts = function_counts(annotate);
+        assert_eq!(
+            counts,
+            [
+                ("footprint_core::scalar::shift_i128".to_string(), 23_973_376),
+                ("footprint_core::math::normalise".to_string(), 10_543_104),
+                (
+                    "<core::ops::try_trait::Wrapped<T,A,F> as core::ops::function::FnMut<(A,)>>::call_mut".to_string(),
+                    726_000
+                ),
+            ]
+        );
     }
 }

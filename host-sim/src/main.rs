@@ -114,7 +114,9 @@ enum Command {
         #[arg(long, default_value = "out/accuracy")]
         out: PathBuf,
     },
-    /// (Internal) the loop `accuracy` measures under callgrind.
+    /// (Internal) what `accuracy` measures under callgrind: converts the cost fragments, then
+    /// evaluates the pipeline alone `count` times in `accuracy::measured`, the one function
+    /// callgrind counts.
     #[command(hide = true)]
     Cost {
         /// Format.
