@@ -396,7 +396,9 @@ fn collected(
         .args(["--tool=callgrind", &format!("--toggle-collect={MEASURED}")])
         .arg(format!("--callgrind-out-file={}", profile.display()))
         .arg(&build.exe)
-        .args(["cost", format.name(), &mode.name(), effects, &count.to_string()])
+        // A fixed-width count: the arguments' length moves the stack, and with it the
+        // instruction count of memcpy on the pipeline's values (12 per fragment here).
+        .args(["cost", format.name(), &mode.name(), effects, &format!("{count:09}")])
         .output()
         .map_err(|e| format!("valgrind: {e}"))?;
     let text = String::from_utf8_lossy(&out.stderr);
@@ -418,8 +420,8 @@ fn collected(
 
 /// Instructions per fragment of a configuration: callgrind's count inside [`measured`] at 64
 /// and 320 fragments, differenced (each of the 64 fragments four times; what is not per
-/// fragment cancels). The count at 64 must be 64 times that within a call's worth, or set-up
-/// leaks into the measured loop. `Ok(None)` without valgrind.
+/// fragment cancels). The count at 64 must be 64 times that within a call's worth, or more
+/// than the pipeline runs in the measured loop. `Ok(None)` without valgrind.
 pub fn instructions(build: &CostBuild, format: Format, mode: TableMode, effects: &str) -> Result<Option<f64>, String> {
     if !valgrind_present() {
         return Ok(None);
