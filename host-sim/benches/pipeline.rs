@@ -1,31 +1,27 @@
-//! Median time per fragment of the core: each format at table 10 with every effect, and
-//! each table size at the default format (I16F16). `cargo bench -p footprint-sim`.
+//! Median time per fragment of the pipeline alone: each format at table 10 with every effect
+//! (f64, f32, f32fast, I32F32, I16F16, I8F24, I4F12, I1F15), and each table size at the
+//! default format (I16F16). The loop timed is `accuracy::measured`, the one callgrind counts
+//! for the study, on the same 64 fragments (`accuracy::cost_fragments`), converted to the
+//! format before timing starts. For figures comparable with the study's instruction counts,
+//! build as the study's measurement build does (fat LTO, one codegen unit):
+//! `CARGO_PROFILE_BENCH_LTO=fat CARGO_PROFILE_BENCH_CODEGEN_UNITS=1 cargo bench -p footprint-sim`.
+
+// criterion_group! defines an undocumented `pub fn benches`.
+#![allow(missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use footprint_core::eigen::Eigenvectors;
 use footprint_core::{EffectSet, Fragment, Full};
+use footprint_sim::accuracy::{cost_fragments, measured};
 use footprint_sim::convert::{self, HostScalar};
-use footprint_sim::corpus;
 use footprint_sim::formats::{Format, TableMode};
-use std::hint::black_box;
-
-const BATCH: usize = 256;
-
-fn batch<S: HostScalar>() -> Vec<Fragment<S>> {
-    corpus::random_fragments(11, BATCH, EffectSet::FULL).iter().map(|f| convert::fragment::<S>(f).0).collect()
-}
 
 fn bench_one<S: HostScalar, V: Eigenvectors>(c: &mut Criterion, name: &str) {
-    let frags = batch::<S>();
+    let frags: Vec<Fragment<S>> = cost_fragments(EffectSet::FULL).iter().map(|f| convert::fragment::<S>(f).0).collect();
     let mut group = c.benchmark_group("footprint");
-    group.throughput(Throughput::Elements(BATCH as u64));
-    group.bench_function(name, |b| {
-        b.iter(|| {
-            for f in &frags {
-                black_box(footprint_core::footprint::<S, Full, V>(black_box(f)));
-            }
-        })
-    });
+    // scripts/merge-costs divides the median by this count.
+    group.throughput(Throughput::Elements(frags.len() as u64));
+    group.bench_function(name, |b| b.iter(|| measured::<S, Full, V>(&frags, frags.len())));
     group.finish();
 }
 
@@ -34,7 +30,7 @@ fn formats(c: &mut Criterion) {
         let name = format!("{}-t10", format.name());
         footprint_sim::with_format!(format, S => bench_one::<S, footprint_core::Table<10>>(c, &name));
     }
-    for mode in TableMode::ALL {
+    for mode in TableMode::ALL.into_iter().filter(|m| *m != TableMode::Table(10)) {
         let name = format!("i16f16-t{}", mode.name());
         footprint_sim::with_table!(mode, V => bench_one::<fixed::types::I16F16, V>(c, &name));
     }
