@@ -314,9 +314,9 @@ pub fn sqrt_term<S: Scalar>(t: Term<S>, flags: &mut Flags) -> Real<S> {
 
 /// `x / |x|` as plain values (a unit vector; zero stays zero). Fixed point normalises the
 /// terms together, takes the floor root of the exact squared length and truncates each
-/// quotient. Floats first divide by the largest |component|, so that the squared length lies
-/// in [1, N] and neither under- nor overflows whatever the scale of x (an overflowed, infinite
-/// component counts as the largest: the quotients are clamped to [-1, 1]).
+/// quotient. Floats first scale x by the power of two that puts its largest |component| in
+/// [1/2, 1) (exact), so that the squared length neither under- nor overflows whatever x's
+/// scale; an overflowed, infinite x counts as its infinite components' signs.
 pub fn unit<S: Scalar, const N: usize>(x: [Term<S>; N], flags: &mut Flags) -> [S; N] {
     if !S::Exp::CARRIED {
         let magnitude = |w: S::Wide| if w < S::WIDE_ZERO { S::wide_neg(w) } else { w };
@@ -324,11 +324,13 @@ pub fn unit<S: Scalar, const N: usize>(x: [Term<S>; N], flags: &mut Flags) -> [S
         if top == S::WIDE_ZERO {
             return [S::ZERO; N];
         }
-        let top = Block::plain([S::round(top, 0).0]);
         let one = S::from_q62(1 << 62);
-        let minus_one = one.neg().0;
-        let clamp = |q: S| if q > one { one } else if q < minus_one { minus_one } else { q };
-        let u: Block<S, N> = Block::plain(core::array::from_fn(|i| clamp(div(x[i], &top, flags).m())));
+        let u: Block<S, N> = Block::plain(core::array::from_fn(|i| match S::wide_lead(top) {
+            Some(lead) => S::round(x[i].wide, -(lead + 1)).0,
+            None if magnitude(x[i].wide) == top && x[i].wide < S::WIDE_ZERO => one.neg().0,
+            None if magnitude(x[i].wide) == top => one,
+            None => S::ZERO,
+        }));
         let len = sqrt_term(dot(&u, &u, flags), flags);
         return core::array::from_fn(|i| div(u.term(i), &len, flags).m());
     }
