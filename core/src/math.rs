@@ -255,21 +255,11 @@ pub fn div<S: Scalar>(a: Term<S>, b: &Real<S>, flags: &mut Flags) -> Real<S> {
                 flags.raise_if(sat, Flags::SATURATED);
                 Block::plain([q])
             }
-            None => {
-                flags.insert(Flags::DIV_GUARD);
-                if a.is_zero() {
-                    return Real::ZERO;
-                }
-                flags.insert(Flags::SATURATED);
-                Block::plain([S::saturated(a.wide < S::WIDE_ZERO)])
-            }
+            None => by_zero(&a, flags),
         };
     }
     let Some(top) = S::wide_lead(a.wide) else {
-        if b.is_zero() {
-            flags.insert(Flags::DIV_GUARD);
-        }
-        return Real::ZERO;
+        return if b.is_zero() { by_zero(&a, flags) } else { Real::ZERO };
     };
     let shift = -(top + 2);
     let (num, sat) = S::wide_shift(a.wide, shift);
@@ -280,12 +270,19 @@ pub fn div<S: Scalar>(a: Term<S>, b: &Real<S>, flags: &mut Flags) -> Real<S> {
             flags.raise_if(sat, Flags::SATURATED);
             Block { mantissa: [q], exp: S::Exp::new(exp) }.normalised(flags)
         }
-        None => {
-            flags.insert(Flags::DIV_GUARD);
-            flags.insert(Flags::SATURATED);
-            Block::plain([S::saturated(a.wide < S::WIDE_ZERO)])
-        }
+        None => by_zero(&a, flags),
     }
+}
+
+/// The guarded quotient of `a / 0` (method.md 2b): the numerator's saturated sign, 0 for
+/// 0/0, with `div_guard` (and `saturated` unless 0/0).
+fn by_zero<S: Scalar>(a: &Term<S>, flags: &mut Flags) -> Real<S> {
+    flags.insert(Flags::DIV_GUARD);
+    if a.is_zero() {
+        return Real::ZERO;
+    }
+    flags.insert(Flags::SATURATED);
+    Block::plain([S::saturated(a.wide < S::WIDE_ZERO)])
 }
 
 /// `sqrt(t)` of a nonnegative term (floor; a negative one gives 0), normalised. An odd

@@ -92,12 +92,17 @@ macro_rules! host_fixed {
 }
 host_fixed!(FixedI16: LeEqU16, FixedI32: LeEqU32, FixedI64: LeEqU64);
 
+/// The largest |value| (0 for none).
+fn largest(x: &[f64]) -> f64 {
+    x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
 /// An f64 vector as a normalised block (all zero: exponent 0). Any finite input converts:
 /// the exponent comes from the bits (`frexp`, subnormals included) and the rescale by
 /// `scalbn` is exact, so a subnormal, a value near f64::MAX and mixed magnitudes in one
 /// vector all give the block the value has; what the format cannot hold saturates.
 pub fn block<S: HostScalar, const N: usize>(x: [f64; N], flags: &mut Flags) -> Block<S, N> {
-    let top = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let top = largest(&x);
     if top == 0.0 || !top.is_finite() {
         return Block::from_parts(x.map(|v| S::from_f64(v).0), 0);
     }
@@ -123,8 +128,7 @@ pub fn group<S: HostScalar, const N: usize, const G: usize>(x: [[f64; N]; G], fl
     if <S::Exp as Exponent>::CARRIED {
         return x.map(|v| block(v, flags));
     }
-    let largest = |v: &[f64; N]| v.iter().fold(0.0f64, |m, c| m.max(c.abs()));
-    let top = x.iter().map(largest).fold(0.0f64, f64::max);
+    let top = largest(x.as_flattened());
     if top == 0.0 || !top.is_finite() {
         return x.map(|v| Block::plain(v.map(|c| S::from_f64(c).0)));
     }
