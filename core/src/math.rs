@@ -157,7 +157,12 @@ pub fn product_of<S: Scalar, const N: usize, const M: usize>(
 
 /// The largest exponent among the nonzero terms (0 if all are zero).
 fn common_exp<S: Scalar>(terms: &[Term<S>]) -> i32 {
-    terms.iter().filter(|t| !t.is_zero()).map(|t| t.exp.get()).max().unwrap_or(0)
+    let top = terms.iter().fold(i32::MIN, |m, t| if t.is_zero() { m } else { m.max(t.exp.get()) });
+    if top == i32::MIN {
+        0
+    } else {
+        top
+    }
 }
 
 /// `t`'s wide value at exponent `exp >= t.exp` (floor shift; floats: the value itself).
@@ -165,32 +170,34 @@ fn aligned<S: Scalar>(t: &Term<S>, exp: i32) -> S::Wide {
     if !S::Exp::CARRIED {
         return t.wide;
     }
-    if t.is_zero() {
-        return S::WIDE_ZERO;
-    }
-    S::wide_shift(t.wide, t.exp.get().saturating_sub(exp).max(-1024)).0
+    // A nonzero term's exponent is at most `exp`; a zero term stays zero at any shift.
+    S::wide_shift(t.wide, t.exp.get().saturating_sub(exp).clamp(-1024, 0)).0
 }
 
 /// The sum of `terms`, aligned to their largest exponent (floor) and added exactly.
 pub fn sum<S: Scalar>(terms: &[Term<S>], flags: &mut Flags) -> Term<S> {
     let exp = if S::Exp::CARRIED { common_exp(terms) } else { 0 };
     let mut acc = S::WIDE_ZERO;
+    let mut saturated = false;
     for t in terms {
         let (s, sat) = S::wide_add(acc, aligned(t, exp));
-        flags.raise_if(sat, Flags::SATURATED);
+        saturated |= sat;
         acc = s;
     }
+    flags.raise_if(saturated, Flags::SATURATED);
     Term { wide: acc, exp: S::Exp::new(exp) }
 }
 
 /// The exact dot product `a . b` of two blocks.
 pub fn dot<S: Scalar, const N: usize>(a: &Block<S, N>, b: &Block<S, N>, flags: &mut Flags) -> Term<S> {
     let mut acc = S::WIDE_ZERO;
+    let mut saturated = false;
     for i in 0..N {
         let (s, sat) = S::wide_add(acc, S::mul_wide(a.mantissa[i], b.mantissa[i]));
-        flags.raise_if(sat, Flags::SATURATED);
+        saturated |= sat;
         acc = s;
     }
+    flags.raise_if(saturated, Flags::SATURATED);
     Term { wide: acc, exp: a.exp.add(b.exp) }
 }
 
@@ -209,17 +216,10 @@ pub fn normalise<S: Scalar, const N: usize>(terms: [Term<S>; N], flags: &mut Fla
     }
     let exp = common_exp(&terms);
     let wide: [S::Wide; N] = core::array::from_fn(|i| aligned(&terms[i], exp));
-    let top = wide.iter().filter_map(|w| S::wide_lead(*w)).max();
-    let Some(top) = top else {
-        return Block::ZERO;
-    };
-    let shift = -(top + 1);
-    let mantissa = core::array::from_fn(|i| {
-        let (m, sat) = S::round(wide[i], shift);
-        flags.raise_if(sat, Flags::SATURATED);
-        m
-    });
-    Block { mantissa, exp: S::Exp::new(exp.saturating_sub(shift)) }
+    match S::normalise_wide(wide) {
+        Some((mantissa, shift)) => Block { mantissa, exp: S::Exp::new(exp.saturating_sub(shift)) },
+        None => Block::ZERO,
+    }
 }
 
 /// One term normalised into a [`Real`].

@@ -120,6 +120,14 @@ pub trait Scalar: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static 
     fn wide_lead(a: Self::Wide) -> Option<i32>;
     /// `floor(a * 2^k)` in the format, saturating; `true` when it saturated.
     fn round(a: Self::Wide, k: i32) -> (Self, bool);
+    /// Wide values normalised together (method.md 2b): `None` if all are zero, else
+    /// `(m, k)` with `m_i = floor(w_i * 2^k)`, `k = -(t + 1)` for the largest leading bit t
+    /// ([`Scalar::wide_lead`]), so the largest |m_i| lies in [1/2, 1). Never saturates.
+    /// This is the definition; fixed point implements it with one leading-bit search.
+    fn normalise_wide<const N: usize>(w: [Self::Wide; N]) -> Option<([Self; N], i32)> {
+        let top = w.iter().filter_map(|x| Self::wide_lead(*x)).max()?;
+        Some((w.map(|x| Self::round(x, -(top + 1)).0), -(top + 1)))
+    }
     /// `floor(sqrt(a))` in the format (0 for `a <= 0`), saturating; `true` when it saturated.
     fn sqrt(a: Self::Wide) -> (Self, bool);
     /// The wide `a` divided by `b`, truncated toward zero, saturating
@@ -150,7 +158,9 @@ macro_rules! wide_int {
         impl WideInt for $t {
             #[inline]
             fn shift(self, k: i32) -> (Self, bool) {
-                if k >= 0 {
+                if k <= 0 {
+                    (self >> k.unsigned_abs().min(<$t>::BITS - 1), false)
+                } else {
                     let k = k as u32;
                     if self == 0 {
                         return (0, false);
@@ -162,8 +172,6 @@ macro_rules! wide_int {
                         }
                     }
                     (if self < 0 { <$t>::MIN } else { <$t>::MAX }, true)
-                } else {
-                    (self >> k.unsigned_abs().min(<$t>::BITS - 1), false)
                 }
             }
             #[inline]
@@ -319,6 +327,23 @@ macro_rules! impl_fixed {
                 let (raw, sat_shift) = a.shift(k.saturating_sub(Self::FRAC_NBITS as i32));
                 let (bits, sat) = saturate::<$wide, $int>(raw);
                 (Self::from_bits(bits), sat || sat_shift)
+            }
+            #[inline]
+            fn normalise_wide<const N: usize>(w: [$wide; N]) -> Option<([Self; N], i32)> {
+                // One leading-bit search on the OR of the magnitudes (`!x` for x < 0 has the
+                // bits that differ from the sign), then one shift for all: the result has
+                // Frac significant bits, so it fits the word.
+                if w.iter().all(|x| *x == 0) {
+                    return None;
+                }
+                let bits = w.iter().fold(0, |acc, x| acc | (*x ^ (*x >> (<$wide>::BITS - 1))) as $uwide);
+                let significant = (<$uwide>::BITS - bits.leading_zeros()) as i32;
+                let frac = Self::FRAC_NBITS as i32;
+                let m = w.map(|x| {
+                    let raw = if significant > frac { x >> (significant - frac) } else { x << (frac - significant) };
+                    Self::from_bits(raw as $int)
+                });
+                Some((m, 2 * frac - significant))
             }
             #[inline]
             fn sqrt(a: $wide) -> (Self, bool) {

@@ -91,3 +91,51 @@ fn table_index_search_equals_scan() {
     check::<I16F16, 10>();
     check::<I16F16, 33>();
 }
+
+/// `normalise_wide`'s definition: the largest leading bit, then one floor rounding each.
+fn normalised_by_definition<S: Scalar, const N: usize>(w: [S::Wide; N]) -> Option<([S; N], i32)> {
+    let top = w.iter().filter_map(|x| S::wide_lead(*x)).max()?;
+    Some((w.map(|x| S::round(x, -(top + 1)).0), -(top + 1)))
+}
+
+/// Fixed point's one-search normalisation equals the definition (largest leading bit of
+/// each, floor rounding), for wide values of every magnitude, both signs, zeros, -1 and
+/// the extremes of the wide type.
+#[test]
+fn fixed_normalisation_equals_its_definition() {
+    fn check<S: Scalar<Wide = W>, W: Copy + From<i32> + core::fmt::Debug>(mut next: impl FnMut() -> W) {
+        let edges = [0, 1, -1, 2, -2, i32::MAX, i32::MIN].map(W::from);
+        for i in 0..20_000 {
+            let w = match i % 4 {
+                0 => [next(), next(), next()],
+                1 => [next(), edges[i % edges.len()], W::from(0)],
+                2 => [edges[i % edges.len()], edges[(i / 7) % edges.len()], edges[(i / 49) % edges.len()]],
+                _ => [next(), W::from(-1), next()],
+            };
+            assert_eq!(S::normalise_wide(w), normalised_by_definition::<S, 3>(w), "{} {w:?}", S::NAME);
+        }
+    }
+    // xorshift64*, with a random magnitude so every leading-bit position occurs.
+    let mut state = 0x9E37_79B9_7F4A_7C15u64;
+    let mut bits = move || {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        state.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    };
+    let mut wide64 = || {
+        let r = bits();
+        (r as i64) >> (r % 64)
+    };
+    check::<I16F16, i64>(&mut wide64);
+    check::<I8F24, i64>(&mut wide64);
+    check::<I4F12, i64>(&mut wide64);
+    check::<I1F15, i64>(&mut wide64);
+    check::<I16F16, i64>(|| i64::MIN);
+    check::<I16F16, i64>(|| i64::MAX);
+    let mut wide128 = || {
+        let r = ((bits() as u128) << 64 | bits() as u128) as i128;
+        r >> (r as u128 % 128)
+    };
+    check::<I32F32, i128>(&mut wide128);
+}
