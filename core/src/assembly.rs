@@ -57,7 +57,7 @@ pub fn level_of_detail<S: Scalar>(l: &[Real<S>; 2], max_aniso_log2: u32, face_si
     let minor = l[1];
     let major = l[0].scaled(-(max_aniso_log2 as i32));
     // The axes share one exponent: renormalise (exact) so the mantissa lies in [1/2, 1).
-    let arg = max_real(minor, major).normalised(flags);
+    let arg = max_real(minor, major).normalised();
     let one = math::int_real::<S>(1);
     if math::cmp_reals(&arg, &one).is_le() {
         return S::ZERO;

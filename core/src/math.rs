@@ -94,13 +94,17 @@ impl<S: Scalar, const N: usize> Block<S, N> {
         self.mantissa.get(i).copied().unwrap_or(S::ZERO)
     }
 
-    /// The block renormalised (method.md 2b); exact unless a mantissa lay outside [-1, 1).
-    /// The identity for floats, which carry no exponent.
-    pub fn normalised(&self, flags: &mut Flags) -> Self {
+    /// The block renormalised (method.md 2b); exact unless a mantissa lay outside [-1, 1)
+    /// (then floored; it never saturates). The identity for floats, which carry no exponent.
+    pub fn normalised(&self) -> Self {
         if !S::Exp::CARRIED {
             return *self;
         }
-        normalise(core::array::from_fn(|i| self.term(i)), flags)
+        // The mantissas share one exponent already: no alignment (as `normalise` would find).
+        match S::normalise_wide(self.mantissa.map(S::widen)) {
+            Some((mantissa, shift)) => Block { mantissa, exp: self.exp.plus(-shift) },
+            None => Block::ZERO,
+        }
     }
 }
 
@@ -268,7 +272,7 @@ pub fn div<S: Scalar>(a: Term<S>, b: &Real<S>, flags: &mut Flags) -> Real<S> {
     match S::div(num, b.m()) {
         Some((q, sat)) => {
             flags.raise_if(sat, Flags::SATURATED);
-            Block { mantissa: [q], exp: S::Exp::new(exp) }.normalised(flags)
+            Block { mantissa: [q], exp: S::Exp::new(exp) }.normalised()
         }
         None => by_zero(&a, flags),
     }
@@ -306,7 +310,7 @@ pub fn sqrt_term<S: Scalar>(t: Term<S>, flags: &mut Flags) -> Real<S> {
     flags.raise_if(sat, Flags::SATURATED);
     let (root, sat) = S::sqrt(wide);
     flags.raise_if(sat, Flags::SATURATED);
-    Block { mantissa: [root], exp: S::Exp::new(t.exp.get().saturating_sub(shift) / 2) }.normalised(flags)
+    Block { mantissa: [root], exp: S::Exp::new(t.exp.get().saturating_sub(shift) / 2) }.normalised()
 }
 
 /// `x / |x|` as plain values (a unit vector; zero stays zero). Fixed point normalises the

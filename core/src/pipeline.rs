@@ -144,7 +144,7 @@ pub fn footprint<S: Scalar, E: Effects, V: Eigenvectors>(fragment: &Fragment<S>)
 pub fn trace<S: Scalar, E: Effects, V: Eigenvectors>(fragment: &Fragment<S>) -> Trace<S> {
     let mut flags = Flags::NONE;
     S::stage("0 input blocks");
-    let f = renormalised::<S, E>(fragment, &mut flags);
+    let f = renormalised::<S, E>(fragment);
     let fs = f.face_size_log2;
     let mut t = Trace {
         input: f,
@@ -241,27 +241,27 @@ pub fn trace<S: Scalar, E: Effects, V: Eigenvectors>(fragment: &Fragment<S>) -> 
 
 /// The inputs with every block renormalised (method.md 2b); fields of absent effects zeroed
 /// so that they cannot reach any stage.
-fn renormalised<S: Scalar, E: Effects>(f: &Fragment<S>, flags: &mut Flags) -> Fragment<S> {
+fn renormalised<S: Scalar, E: Effects>(f: &Fragment<S>) -> Fragment<S> {
     let mut g = *f;
     // Bounded so that no shift, exponent or probe offset can overflow (absurd sizes anyway).
     g.face_size_log2 = f.face_size_log2.min(30);
     g.max_aniso_log2 = f.max_aniso_log2.min(16);
-    g.v = f.v.normalised(flags);
-    g.dv_dx = f.dv_dx.normalised(flags);
-    g.dv_dy = f.dv_dy.normalised(flags);
-    g.n = f.n.normalised(flags);
-    g.pixel_radius = f.pixel_radius.normalised(flags);
+    g.v = f.v.normalised();
+    g.dv_dx = f.dv_dx.normalised();
+    g.dv_dy = f.dv_dy.normalised();
+    g.n = f.n.normalised();
+    g.pixel_radius = f.pixel_radius.normalised();
     if E::CURVATURE {
-        g.dn_dx = f.dn_dx.normalised(flags);
-        g.dn_dy = f.dn_dy.normalised(flags);
+        g.dn_dx = f.dn_dx.normalised();
+        g.dn_dy = f.dn_dy.normalised();
     } else {
         g.dn_dx = Block::ZERO;
         g.dn_dy = Block::ZERO;
     }
     if E::BUMP {
-        g.h = f.h.normalised(flags);
-        g.b = f.b.normalised(flags);
-        g.rough = f.rough.normalised(flags);
+        g.h = f.h.normalised();
+        g.b = f.b.normalised();
+        g.rough = f.rough.normalised();
     } else {
         g.h = Block::ZERO;
         g.b = Block::ZERO;

@@ -67,7 +67,7 @@ macro_rules! per_format {
                 for bits in <$int>::MIN..=<$int>::MAX {
                     let mut flags = Flags::NONE;
                     let x = S::from_bits(bits);
-                    let b = Block::<S, 1>::plain([x]).normalised(&mut flags);
+                    let b = Block::<S, 1>::plain([x]).normalised();
                     let value = b.mantissa[0].to_num::<f64>() * 2f64.powi(b.exp);
                     let x64 = x.to_num::<f64>();
                     if (-1.0..1.0).contains(&x64) {
@@ -93,10 +93,10 @@ macro_rules! per_format {
                 for bits in <$int>::MIN..=<$int>::MAX {
                     let x = S::from_bits(bits);
                     let mut flags = Flags::NONE;
-                    let plain = Block::<S, 3>::plain([x, S::from_bits(-1), S::from_bits(bits / 3)]).normalised(&mut flags);
+                    let plain = Block::<S, 3>::plain([x, S::from_bits(-1), S::from_bits(bits / 3)]).normalised();
                     let floored = math::normalise([Term::<S> { wide: S::widen(x) + 1, exp: 0 }], &mut flags);
-                    assert_eq!(plain.normalised(&mut flags), plain, "{x}");
-                    assert_eq!(floored.normalised(&mut flags), floored, "{x} + 2^-2F");
+                    assert_eq!(plain.normalised(), plain, "{x}");
+                    assert_eq!(floored.normalised(), floored, "{x} + 2^-2F");
                     assert_eq!(flags, Flags::NONE);
                 }
             }

@@ -46,7 +46,7 @@ fn float_arithmetic_is_plain() {
     let terms = [Term::<f32>::of(3.0e-30), Term::of(-1.5e20), Term::of(7.25)];
     assert_eq!(math::sum(&terms, &mut flags).wide, 3.0e-30 + -1.5e20 + 7.25);
     let b = Block::<f32, 3>::plain([1.0e-30, 3.0, -5.0e25]);
-    assert_eq!(b.normalised(&mut flags), b);
+    assert_eq!(b.normalised(), b);
     let q = math::div(Term::of(1.0e-20), &Real::plain([3.0f32]), &mut flags);
     assert_eq!(q.m(), 1.0e-20 / 3.0);
     assert_eq!(Block::<f32, 1>::from_parts([0.75], -130).m(), 0.75 * 2f32.powi(-130));

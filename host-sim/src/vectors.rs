@@ -541,10 +541,9 @@ fn fragment_vectors<S: RawWord, E: Effects, const T: usize>(raw: &Fragment<S>, e
         inputs.extend([(&raw.h, &f.h), (&raw.rough, &f.rough)]);
     }
     for (x, traced) in inputs {
-        let mut fl = Flags::NONE;
-        let y = x.normalised(&mut fl);
+        let y = x.normalised();
         same("renormalise", &y, traced)?;
-        ex.add("renormalise", Vector::default().block("x", true, x).block("y", false, &y).flags(fl), None)?;
+        ex.add("renormalise", Vector::default().block("x", true, x).block("y", false, &y).flags(Flags::NONE), None)?;
     }
     if f.n.is_zero() {
         return Ok(());
