@@ -8,6 +8,7 @@
 //! format with an integer bit; fixed point is bit-exact by definition (see [`math`]).
 //! Each stage of method.md section 2 is its own function; [`pipeline::footprint`] runs
 //! them all for a compile-time effect set ([`effects`]) and eigenvector mode ([`eigen`]).
+//! [`intmath`] divides and takes square roots of integers by multiplication only, exactly.
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs, rust_2018_idioms, unused_qualifications)]
@@ -20,6 +21,7 @@ pub mod eigen;
 pub mod face;
 pub mod flags;
 pub mod frame;
+pub mod intmath;
 pub mod math;
 pub mod normal;
 pub mod pipeline;
