@@ -61,8 +61,20 @@ pub fn planted() {
     }
 }
 
-/// The core in every fixed format.
+/// `intmath` on integers the compiler cannot see.
+pub fn exercise_intmath() {
+    use footprint_core::intmath;
+    if let Some(reciprocal) = intmath::Reciprocal::new(black_box(3 << 27)) {
+        black_box(reciprocal.quotient(black_box(1 << 40)));
+    }
+    black_box(intmath::quotient(black_box(-5), black_box(7)));
+    black_box(intmath::normalised_inverse(black_box(3 << 30)));
+    black_box(intmath::sqrt_floor(black_box(1 << 40)));
+}
+
+/// The core in every fixed format, and `intmath`.
 pub fn exercise_fixed() {
+    exercise_intmath();
     exercise(I32F32::from_bits(1 << 30));
     exercise(I16F16::from_bits(1 << 14));
     exercise(I8F24::from_bits(1 << 22));
