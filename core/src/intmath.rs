@@ -76,20 +76,18 @@ const fn wide(a: u32, b: u32) -> u64 {
     a as u64 * b as u64
 }
 
-/// `floor(u / d)` for a normalised `d` (`>= 2^31`), `u < d 2^32` and
+/// `floor(u / d)` for a normalised `d` (`>= 2^31`), `u = u1 2^32 + u0 < d 2^32` and
 /// `inverse = normalised_inverse(d)`: Möller and Granlund's 2-by-1 division (their
 /// Algorithm 4), one `u32 x u32 -> u64` product, one multiply-back and two fix-ups.
 ///
 /// With `V = 2^32 + inverse`, the candidate `q1 = floor((V u1 + u0 + 2^32) / 2^32)` and
-/// `q0` its remainder (`u = u1 2^32 + u0`), the remainder `r = u - q1 d` lies in
-/// `[m - 2^32, m)` for `m = max(2^32 - d, q0)`, an interval of length 2^32: `r mod 2^32`
-/// compared with `q0` tells its sign. So `q1` is at most 1 above and 1 below `floor(u / d)`:
-/// one -1 fix-up when `r < 0`, one +1 when then `r >= d`.
+/// `q0` its remainder, the remainder `r = u - q1 d` lies in `[m - 2^32, m)` for
+/// `m = max(2^32 - d, q0)`, an interval of length 2^32: `r mod 2^32` compared with `q0`
+/// tells its sign. So `q1` is at most 1 above and 1 below `floor(u / d)`: one -1 fix-up
+/// when `r < 0`, one +1 when then `r >= d`.
 #[inline]
-const fn divide_normalised(u: u64, d: u32, inverse: u32) -> u32 {
-    let u1 = (u >> 32) as u32;
-    let u0 = u as u32;
-    let p = wide(inverse, u1).wrapping_add(u).wrapping_add(1 << 32);
+const fn divide_normalised(u1: u32, u0: u32, d: u32, inverse: u32) -> u32 {
+    let p = wide(inverse, u1).wrapping_add(((u1 as u64) << 32 | u0 as u64).wrapping_add(1 << 32));
     let mut q = (p >> 32) as u32;
     let mut r = u0.wrapping_sub(q.wrapping_mul(d));
     if r > p as u32 {
@@ -142,12 +140,15 @@ impl Reciprocal {
     pub const fn quotient(self, numerator: i64) -> (i32, bool) {
         let negative = self.negative != (numerator < 0);
         let magnitude = numerator.unsigned_abs();
-        // |q| >= 2^32 exactly when magnitude >= |d| 2^32, that is when
-        // magnitude 2^shift / 2^32 >= normalised; otherwise magnitude << shift fits.
-        let q = if magnitude >> (32 - self.shift) >= self.normalised as u64 {
+        let (high, low) = ((magnitude >> 32) as u32, magnitude as u32);
+        // |q| >= 2^32 exactly when magnitude >= |d| 2^32, that is when high >= |d|;
+        // otherwise magnitude << shift fits 64 bits (32-bit shifts: cheap on 32-bit targets).
+        let shift = self.shift & 31;
+        let q = if high >= self.normalised >> shift {
             u32::MAX
         } else {
-            divide_normalised(magnitude << self.shift, self.normalised, self.inverse)
+            let u1 = high << shift | (low >> 1) >> (31 - shift);
+            divide_normalised(u1, low << shift, self.normalised, self.inverse)
         };
         if negative {
             if q <= 1 << 31 {
