@@ -18,11 +18,15 @@
 //!   counts, `cost FORMAT EFFECTS TARGET MEDIAN MIN MAX` per batch (instructions per fragment,
 //!   net of the empty measuring window) and, when the target meters its stack,
 //!   `stack FORMAT EFFECTS TARGET BYTES` (the most any fragment of the batch used), then `done`.
+//! - [`intmath_costs`] measures `footprint_core::intmath` instead, in the `intmath` images
+//!   (`firmware/intmath-costs`).
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs, rust_2018_idioms)]
 
 use core::fmt::{self, Write};
+
+pub mod intmath_costs;
 use core::hint::black_box;
 use fixed::types::{I16F16, I32F32, I4F12, I8F24};
 use footprint_core::math::Block;

@@ -13,7 +13,9 @@ use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m::peripheral::SYST;
 use cortex_m_rt::{entry, exception, ExceptionFrame};
 use cortex_m_semihosting::{debug, hio};
-use footprint_firmware::{Counter, Formats};
+use footprint_firmware::Counter;
+#[cfg(not(feature = "intmath"))]
+use footprint_firmware::Formats;
 
 /// Bytes painted below the measuring function's stack pointer per fragment (a pipeline that
 /// writes the lowest of them may have used more: the batch reports `overflow`).
@@ -110,6 +112,7 @@ fn main() -> ! {
     syst.clear_current();
     syst.enable_counter();
     let Ok(mut stdout) = hio::hstdout() else { exit(false) };
+    #[cfg(not(feature = "intmath"))]
     let formats = Formats { f32: true, f64: true };
     let mut counter = SysTick { syst, top: 0 };
     let mut out = |line: &str| {
@@ -127,6 +130,9 @@ fn main() -> ! {
     if writeln!(line, "stackwindow m4f {}", STACK_WINDOW).is_ok() {
         out(line.as_str());
     }
+    #[cfg(feature = "intmath")]
+    let ok = footprint_firmware::intmath_costs::run(&mut counter, "m4f", &mut out);
+    #[cfg(not(feature = "intmath"))]
     let ok = footprint_firmware::run(&mut counter, "m4f", formats, &mut out);
     exit(ok)
 }

@@ -5,7 +5,9 @@
 #![no_main]
 
 use core::ptr::write_volatile;
-use footprint_firmware::{Counter, Formats};
+use footprint_firmware::Counter;
+#[cfg(not(feature = "intmath"))]
+use footprint_firmware::Formats;
 use riscv::register::minstret;
 use riscv_rt::entry;
 
@@ -45,6 +47,7 @@ fn exit(ok: bool) -> ! {
 
 #[entry]
 fn main() -> ! {
+    #[cfg(not(feature = "intmath"))]
     let formats = Formats { f32: true, f64: true };
     let mut counter = Instret;
     // SAFETY (both): nops, nothing else.
@@ -55,6 +58,9 @@ fn main() -> ! {
         core::arch::asm!(".rept 2000", "nop", ".endr", options(nomem, nostack, preserves_flags))
     });
     footprint_firmware::calibration("rv32", n1000, n2000, &mut |line: &str| write(line));
+    #[cfg(feature = "intmath")]
+    let ok = footprint_firmware::intmath_costs::run(&mut counter, "rv32", &mut |line: &str| write(line));
+    #[cfg(not(feature = "intmath"))]
     let ok = footprint_firmware::run(&mut counter, "rv32", formats, &mut |line: &str| write(line));
     exit(ok)
 }
