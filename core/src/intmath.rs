@@ -43,6 +43,64 @@ const fn inverse_sqrt_seeds() -> [u16; 128] {
     table
 }
 
+/// `x.leading_zeros()` for `x != 0`, the cheapest way the target has: RV32IMAC without Zbb
+/// has no count-leading-zeros instruction and LLVM expands one into a popcount (about 26
+/// instructions), where smearing the leading one down and a de Bruijn multiply take 14.
+#[inline(always)]
+const fn leading_zeros(x: u32) -> u32 {
+    if cfg!(all(target_arch = "riscv32", not(target_feature = "zbb"))) {
+        leading_zeros_by_multiply(x)
+    } else {
+        x.leading_zeros()
+    }
+}
+
+/// `x.leading_zeros()` for `x != 0`, as [`leading_zeros`] chooses.
+#[inline(always)]
+const fn leading_zeros_u64(x: u64) -> u32 {
+    if cfg!(all(target_arch = "riscv32", not(target_feature = "zbb"))) {
+        let high = (x >> 32) as u32;
+        if high != 0 {
+            leading_zeros_by_multiply(high)
+        } else {
+            32 + leading_zeros_by_multiply(x as u32)
+        }
+    } else {
+        x.leading_zeros()
+    }
+}
+
+/// `x.leading_zeros()` for `x != 0` (and 31 for 0) without a count-leading-zeros
+/// instruction: `x` smeared to `2^k - 1` times a de Bruijn constant has 32 distinct top
+/// five bits, which index a table built at compile time.
+#[inline(always)]
+const fn leading_zeros_by_multiply(x: u32) -> u32 {
+    let mut x = x;
+    x |= x >> 1;
+    x |= x >> 2;
+    x |= x >> 4;
+    x |= x >> 8;
+    x |= x >> 16;
+    LEADING_ZEROS_OF_SMEARED[(x.wrapping_mul(DE_BRUIJN) >> 27) as usize & 31] as u32
+}
+
+/// A constant whose products with `2^k - 1` (`k` in `1..=32`) differ in their top five bits.
+const DE_BRUIJN: u32 = 0x07c4_acdd;
+
+/// `32 - k` at index `((2^k - 1) DE_BRUIJN) >> 27`; building it checks the indices differ.
+const LEADING_ZEROS_OF_SMEARED: [u8; 32] = {
+    let mut table = [u8::MAX; 32];
+    let mut k = 1;
+    while k <= 32 {
+        let smeared = if k == 32 { u32::MAX } else { (1 << k) - 1 };
+        let index = (smeared.wrapping_mul(DE_BRUIJN) >> 27) as usize;
+        assert!(table[index] == u8::MAX, "DE_BRUIJN maps two smeared values to one index");
+        table[index] = (32 - k) as u8;
+        k += 1;
+    }
+    table
+};
+
 /// `floor((2^64 - 1) / d) - 2^32` for `d` in `[2^31, 2^32)` (the top bit of `divisor` is
 /// taken as set): the reciprocal of Möller and Granlund's 2-by-1 division ("Improved
 /// division by invariant integers", IEEE Trans. Computers 60(2), 2011), always in `[1, 2^32)`.
@@ -129,7 +187,7 @@ impl Reciprocal {
             return None;
         }
         let magnitude = divisor.unsigned_abs();
-        let shift = magnitude.leading_zeros();
+        let shift = leading_zeros(magnitude);
         let normalised = magnitude << shift;
         Some(Self { normalised, inverse: normalised_inverse(normalised), shift, negative: divisor < 0 })
     }
@@ -187,7 +245,7 @@ pub const fn quotient(numerator: i64, divisor: i32) -> Option<(i32, bool)> {
 #[inline]
 pub const fn sqrt_floor(a: u64) -> u32 {
     // `| 1`: 0 takes the shift of 1 and stays 0 all the way.
-    let shift = (a | 1).leading_zeros() & !1;
+    let shift = leading_zeros_u64(a | 1) & !1;
     let n = a << shift;
     // X in Q32 (in [2^30, 2^32)), the seed z0 in Q15.
     let x = (n >> 32) as u32;
@@ -221,4 +279,25 @@ pub const fn sqrt_floor(a: u64) -> u32 {
         y
     };
     y >> (shift / 2)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::leading_zeros_by_multiply;
+
+    /// Every value with one, two or three bits set (every leading-one position and the
+    /// bits below it), against `leading_zeros`.
+    #[test]
+    fn leading_zeros_by_multiply_is_leading_zeros() {
+        for i in 0..32 {
+            for j in 0..=i {
+                for k in 0..=j {
+                    let x = 1u32 << i | 1 << j | 1 << k;
+                    assert_eq!(leading_zeros_by_multiply(x), x.leading_zeros(), "{x:#x}");
+                }
+            }
+            let below = (1u32 << i) | ((1u32 << i) - 1);
+            assert_eq!(leading_zeros_by_multiply(below), below.leading_zeros(), "{below:#x}");
+        }
+    }
 }
