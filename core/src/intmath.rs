@@ -1,6 +1,5 @@
 //! Integer division and square root by multiplication only, for targets whose 64-bit divide
-//! is a software routine (`__aeabi_ldivmod` on the Cortex-M4F, `__divdi3` on RV32IMAC) and
-//! whose `u64::isqrt` is a bit-by-bit loop.
+//! is a software routine (`__aeabi_ldivmod` on the Cortex-M4F, `__divdi3` on RV32IMAC).
 //!
 //! - [`Reciprocal`]: `trunc(a / d)` for `a: i64`, `d: i32`, saturated to `i32`. The divisor's
 //!   reciprocal is computed once ([`Reciprocal::new`]) and applied to any number of
@@ -10,6 +9,10 @@
 //! Both are exact for every input (no approximation is visible): a seed from a small table
 //! built at compile time, Newton steps in `u32 x u32 -> u64` products, then a multiply-back
 //! and a bounded number of +-1 fix-ups. No division, no float, no loop, no panic.
+//!
+//! Instructions per call on the M4F / RV32IMAC (`firmware/intmath-costs`, rustc 1.95):
+//! `i64 /` 350 / 428; [`Reciprocal::new`] 55 / 84, [`Reciprocal::quotient`] 65 / 73,
+//! [`quotient`] 103 / 126; `u64::isqrt` 165 / 204, [`sqrt_floor`] 81 / 123.
 
 /// `round(2^25 / (2j + 1))` for `j` in `[256, 512)`: 1/X in Q15 at the midpoint of the
 /// interval `X in [j/512, (j+1)/512)` that the top 9 bits of a normalised divisor select.
