@@ -42,11 +42,12 @@ fn check_divisor(d: i32, mix: &mut Mix, random: usize) {
     let reciprocal = Reciprocal::new(d).unwrap();
     let randoms = (0..random).map(|i| {
         let bits = mix.next() as i64;
-        // Alternate the whole i64 range and |a| < 2^61 (quotients that mostly fit i32).
-        if i % 2 == 0 {
-            bits >> 3
-        } else {
-            bits
+        // The whole i64 range, |a| < 2^61 (quotients that mostly fit i32), and exact
+        // multiples of d (whose remainder is often exactly d before the last fix-up).
+        match i % 3 {
+            0 => bits >> 3,
+            1 => (bits >> 33) * d as i64,
+            _ => bits,
         }
     });
     for a in edge_numerators(d).chain(randoms) {
@@ -77,6 +78,11 @@ fn quotient_edge_divisors() {
         check_divisor(d.wrapping_neg().max(i32::MIN + 1), &mut mix, 4);
     }
     assert_eq!(quotient(5, 0), None);
+    // Found by search: the 2-by-1 division's candidate is one low and its remainder exactly
+    // d, so only the last fix-up (`r >= d`) makes them exact.
+    for (d, k) in [(269_371_953, 1_168_395_645), (274_095_092, 2_018_402_229), (277_112_433, 1_962_007_218)] {
+        assert_eq!(quotient(k * d as i64, d), Some((k as i32, false)), "{k} * {d}");
+    }
 }
 
 /// The reciprocal equals `floor((2^64 - 1) / d) - 2^32` at both ends of the normalised range
