@@ -15,6 +15,7 @@
 //! arithmetic (decision 37). `libm` gives correctly rounded `sqrt` (bit-identical on host
 //! and targets); `F32Fast` uses micromath's fast `sqrt`, reciprocal and `log2` instead.
 
+use crate::intmath;
 use core::fmt::Debug;
 use fixed::types::extra::{LeEqU16, LeEqU32, LeEqU64};
 use fixed::{FixedI16, FixedI32, FixedI64};
@@ -204,18 +205,22 @@ macro_rules! bounded {
 }
 bounded!(i16, i32, i64);
 
-/// `floor(sqrt(a))` of a nonnegative `u64`, in 32-bit arithmetic when `a` fits.
+/// `floor(sqrt(a))` of a nonnegative `u64`, in 32-bit arithmetic when `a` fits, else by
+/// [`intmath::sqrt_floor`] (multiplies only; exact).
 #[inline]
 fn isqrt_u64(a: u64) -> u64 {
     match u32::try_from(a) {
         Ok(small) => small.isqrt() as u64,
-        Err(_) => a.isqrt(),
+        Err(_) => intmath::sqrt_floor(a) as u64,
     }
 }
 
 /// `a / d` truncated toward zero, `None` if `d == 0`; an overflowing quotient
 /// (`i64::MIN / -1`) saturates. In 32-bit arithmetic when both fit: a native divide on the
-/// M4 and RV32IMAC, where 64-bit divides are software routines.
+/// M4 and RV32IMAC, where 64-bit divides are software routines; there a wider numerator is
+/// divided by [`intmath::quotient`] (multiplies only, exact; a quotient beyond `i32` comes
+/// back as the saturated `i64` of its sign, as every word of 32 bits or less would
+/// saturate it). 64-bit hosts divide natively.
 #[inline]
 fn div_i64(a: i64, d: i64) -> Option<i64> {
     if d == 0 {
@@ -223,6 +228,14 @@ fn div_i64(a: i64, d: i64) -> Option<i64> {
     }
     Some(match (i32::try_from(a), i32::try_from(d)) {
         (Ok(a32), Ok(d32)) => a32.checked_div(d32).map_or(-(a32 as i64), |q| q as i64),
+        (Err(_), Ok(d32)) if cfg!(target_pointer_width = "32") => {
+            // A saturated i32 quotient stays out of every narrower word's range, flagged.
+            intmath::quotient(a, d32).map_or(0, |(q, saturated)| match (saturated, q < 0) {
+                (false, _) => q as i64,
+                (true, true) => i64::MIN,
+                (true, false) => i64::MAX,
+            })
+        }
         _ => a.checked_div(d).unwrap_or(i64::MAX),
     })
 }
