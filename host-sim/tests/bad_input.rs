@@ -3,11 +3,12 @@
 //! finite input is not bad: `eval` answers every such line in every format, and the lines
 //! after it still get theirs.
 
+mod common;
+
 use footprint_sim::formats::Format;
 use serde_json::Value;
-use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Command;
 
 const GOOD: &str = r#"name = "t"
 [camera]
@@ -142,19 +143,8 @@ fn bad_flags_exit_2() {
 /// Runs `footprint eval ARGS` on `lines` (one per line); returns the exit code and the
 /// output lines as JSON.
 fn eval(args: &[&str], lines: &[String]) -> (i32, Vec<Value>) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_footprint"))
-        .arg("eval")
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child.stdin.take().unwrap().write_all((lines.join("\n") + "\n").as_bytes()).unwrap();
-    let out = child.wait_with_output().unwrap();
-    let stdout = String::from_utf8(out.stdout).unwrap();
-    let values = stdout.lines().map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("not JSON: {l}: {e}")));
-    (out.status.code().unwrap_or(-1), values.collect())
+    let (code, out, _) = common::eval(args, &(lines.join("\n") + "\n"));
+    (code, out)
 }
 
 /// The core issue's example: a sentinel after every extreme line.
