@@ -212,9 +212,35 @@ pub fn surface(frag: &FragmentF64) -> Surface {
     }
 }
 
+/// `vs` times the power of two that puts the largest |component| of `vs[0]` (the group's
+/// base vector) in [1/2, 1): exact, unless a component leaves f64's range (then the result
+/// is not finite and `eval` says so); a zero base vector leaves the group as it is.
+fn unit_scaled<const N: usize>(vs: [DVec3; N]) -> [DVec3; N] {
+    let largest = vs[0].abs().max_element();
+    if largest == 0.0 || !largest.is_finite() {
+        return vs;
+    }
+    let (_, e) = libm::frexp(largest);
+    vs.map(|v| DVec3::new(libm::scalbn(v.x, -e), libm::scalbn(v.y, -e), libm::scalbn(v.z, -e)))
+}
+
 /// The whole pipeline of method.md section 2 (steps 1-10, exact eigenvectors) with the
-/// guards and flags of 2b.
+/// guards and flags of 2b. The footprint is the same for any scale of the groups (v, dv/dx,
+/// dv/dy), (n_I, dn_I/dx, dn_I/dy) and h, so each is first scaled by a power of two that
+/// puts its base vector's largest |component| near 1 (exact): a subnormal or huge v, n_I or
+/// h is computed as its scaled twin, not underflowed to a degenerate fragment.
 pub fn footprint(frag: &FragmentF64) -> FootprintF64 {
+    let mut scaled = *frag;
+    [scaled.v, scaled.dv_dx, scaled.dv_dy] = unit_scaled([frag.v, frag.dv_dx, frag.dv_dy]);
+    [scaled.n, scaled.dn_dx, scaled.dn_dy] = unit_scaled([frag.n, frag.dn_dx, frag.dn_dy]);
+    if let Some(bump) = scaled.bump.as_mut() {
+        [bump.h] = unit_scaled([bump.h]);
+    }
+    unscaled_footprint(&scaled)
+}
+
+/// [`footprint`] of a fragment whose groups are already scaled.
+fn unscaled_footprint(frag: &FragmentF64) -> FootprintF64 {
     let mut flags = Flags::NONE;
     if frag.n.length() == 0.0 {
         return degenerate(frag.face_size);

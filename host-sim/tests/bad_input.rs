@@ -338,10 +338,20 @@ fn beyond_every_format_saturates_and_the_reference_says_so() {
     assert_eq!(out[1]["face"], "+z");
 }
 
+/// The reference scales each group by a power of two first, so a subnormal normal (whose
+/// n.n underflows in plain f64) gives the footprint of its scaled twin, as the core does.
+#[test]
+fn reference_computes_a_subnormal_normal_as_its_scaled_twin() {
+    let lines = [r#"{"v":[0,0,-1],"n":[1e-320,0,1e-320]}"#.to_string(), r#"{"v":[0,0,-1],"n":[1,0,1]}"#.to_string()];
+    let (code, out) = eval(&["--reference"], &lines);
+    assert_eq!((code, out.len()), (0, 2), "{out:?}");
+    assert!(!flags(&out[0]).contains(&"degenerate"), "{}", out[0]);
+    assert_eq!(out[0], out[1]);
+}
+
 /// The reference and `--trace` answer every extreme line too (a footprint, or an error record
 /// naming the line: the reference where f64 overflows, a trace where an input saturates),
-/// and the sentinel after each as it answers it alone. (The reference still calls the
-/// subnormal normal degenerate: its n.n underflows; the core's formats do not.)
+/// and the sentinel after each as it answers it alone.
 #[test]
 fn reference_and_trace_answer_every_line() {
     let input = extreme_with_sentinels();
