@@ -74,7 +74,14 @@ impl<S: Scalar, const N: usize> Block<S, N> {
         if S::Exp::CARRIED {
             Block { mantissa: self.mantissa, exp: self.exp.plus(k) }
         } else {
-            Block { mantissa: self.mantissa.map(|m| S::round(S::widen(m), k).0), exp: self.exp }
+            // Saturating (silently, as before decision 37's plain roundings): hosts and
+            // firmware build their input blocks by this.
+            let saturated = |x: S| match x.partial_cmp(&S::ZERO) {
+                _ if x.is_finite() => x,
+                None => S::ZERO,
+                Some(order) => S::saturated(order.is_lt()),
+            };
+            Block { mantissa: self.mantissa.map(|m| saturated(S::round(S::widen(m), k).0)), exp: self.exp }
         }
     }
 
@@ -210,7 +217,7 @@ pub fn dot<S: Scalar, const N: usize>(a: &Block<S, N>, b: &Block<S, N>, flags: &
 /// normalised block renormalises to itself). All zero gives exponent 0.
 pub fn normalise<S: Scalar, const N: usize>(terms: [Term<S>; N], flags: &mut Flags) -> Block<S, N> {
     if !S::Exp::CARRIED {
-        // Floats: the values themselves, checked for overflow once here.
+        // Floats: the values themselves (overflow is checked once, on the pipeline's outputs).
         let mantissa = terms.map(|t| {
             let (m, sat) = S::round(t.wide, 0);
             flags.raise_if(sat, Flags::SATURATED);

@@ -12,10 +12,15 @@
 //!
 //! Floats (`f32`, `f64`, [`F32Fast`]): the wide type is the float itself and blocks carry no
 //! exponent ([`Implicit`]): a float holds its own, so the pipeline runs plain float
-//! arithmetic (decision 37). `libm` gives correctly rounded `sqrt` (bit-identical on host
-//! and targets); `F32Fast` uses micromath's fast `sqrt`, reciprocal and `log2` instead.
+//! arithmetic (decision 37). No operation checks for overflow or reports saturation: an
+//! overflow shows as an infinite or NaN value, and the pipeline checks its outputs once
+//! (`pipeline::saturate_overflow`). `libm` gives correctly rounded `sqrt` (bit-identical on
+//! host and targets); `F32Fast` uses micromath's fast `sqrt`, reciprocal and `log2` instead.
 
+use crate::effects::Effects;
+use crate::eigen::Eigenvectors;
 use crate::intmath;
+use crate::pipeline::{Footprint, Fragment};
 use core::fmt::Debug;
 use fixed::types::extra::{LeEqU16, LeEqU32, LeEqU64};
 use fixed::{FixedI16, FixedI32, FixedI64};
@@ -109,7 +114,7 @@ pub trait Scalar: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static 
     fn mul_wide(a: Self, b: Self) -> Self::Wide;
     /// `a` as a wide value (exact).
     fn widen(a: Self) -> Self::Wide;
-    /// `a + b`, saturating; `true` when it saturated (floats: plain, checked when narrowed).
+    /// `a + b`, saturating; `true` when it saturated (floats: plain, never `true`).
     fn wide_add(a: Self::Wide, b: Self::Wide) -> (Self::Wide, bool);
     /// `-a`, saturating.
     fn wide_neg(a: Self::Wide) -> Self::Wide;
@@ -144,6 +149,14 @@ pub trait Scalar: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static 
     /// A no-op for every real format.
     #[inline(always)]
     fn stage(_name: &'static str) {}
+    /// Floats: the footprint of a fragment whose plain run overflowed (an infinite or NaN
+    /// value reached an output), recomputed with an overflow check in every rounding and
+    /// quotient, each overflowed value saturating to the largest finite one (decision 37).
+    /// `None` (the default) for formats whose every operation saturates already.
+    #[inline(always)]
+    fn rerun_checked<E: Effects, V: Eigenvectors>(_fragment: &Fragment<Self>) -> Option<Footprint<Self>> {
+        None
+    }
 }
 
 /// The native integers used as wide accumulators: shifts, leading bits and saturation.
@@ -406,8 +419,8 @@ pub struct F32Fast(pub f32);
 
 macro_rules! impl_float {
     ($t:ty, $raw:ty, $name:expr, |$x:ident| $get:expr, |$v:ident| $make:expr,
-     sqrt: $sqrt:expr, div: $div:expr, log2: $log2:expr,
-     frexp: $frexp:path, q62: $q62:expr) => {
+     sqrt: $sqrt:expr, div: $div:expr, log2: $log2:expr, q62: $q62:expr,
+     checked: $check:path, rerun: |$f:ident| $rerun:expr) => {
         impl Scalar for $t {
             type Wide = $raw;
             type Exp = Implicit;
@@ -467,19 +480,15 @@ macro_rules! impl_float {
             }
             #[inline(always)]
             fn wide_shift(a: $raw, k: i32) -> ($raw, bool) {
-                finite_or_saturated(a.times_pow2(k))
+                $check(a.times_pow2(k))
             }
+            #[inline]
             fn wide_lead(a: $raw) -> Option<i32> {
-                if a == 0.0 || !a.is_finite() {
-                    None
-                } else {
-                    let (m, e) = $frexp(a);
-                    Some(if m == -0.5 { e - 2 } else { e - 1 })
-                }
+                a.lead()
             }
             #[inline(always)]
             fn round(a: $raw, k: i32) -> (Self, bool) {
-                let (w, sat) = finite_or_saturated(a.times_pow2(k));
+                let (w, sat) = $check(a.times_pow2(k));
                 let $v = w;
                 ($make, sat)
             }
@@ -495,7 +504,7 @@ macro_rules! impl_float {
                 if den == 0.0 {
                     return None;
                 }
-                let (q, sat) = finite_or_saturated($div(num, den));
+                let (q, sat) = $check($div(num, den));
                 let $v = q;
                 Some(($make, sat))
             }
@@ -506,11 +515,23 @@ macro_rules! impl_float {
                 let $v: $raw = if arg > 0.0 { $log2(arg) } else { 0.0 };
                 $make
             }
+            #[inline(never)]
+            fn rerun_checked<E: Effects, V: Eigenvectors>($f: &Fragment<Self>) -> Option<Footprint<Self>> {
+                $rerun
+            }
         }
     };
 }
 
-/// A float result, or the largest finite value of its sign and `true` when it overflowed.
+/// A float result as it is, never flagged: the plain formats' operations.
+#[inline(always)]
+fn plain<F>(x: F) -> (F, bool) {
+    (x, false)
+}
+
+/// A float result, or the largest finite value of its sign (NaN: 0) and `true` when it
+/// is not finite: the operations of the checked formats ([`Checked`]).
+#[inline]
 fn finite_or_saturated<F: FloatBits>(x: F) -> (F, bool) {
     if x.finite() {
         (x, false)
@@ -519,62 +540,72 @@ fn finite_or_saturated<F: FloatBits>(x: F) -> (F, bool) {
     }
 }
 
-/// What [`finite_or_saturated`] and the float scaling need of a float.
+/// What the float formats need of a float beyond its operators.
 trait FloatBits: Copy {
-    fn finite(self) -> bool;
-    fn saturate(self) -> Self;
     /// `self * 2^k`, exact unless it leaves the range: one multiply by a constant power of
     /// two where `2^k` is a normal number (a constant `k` folds), `scalbn` beyond.
     fn times_pow2(self, k: i32) -> Self;
+    /// `(m, e)` with `self = m 2^e` and `|m|` in [1/2, 1) (`frexp`): from the bits for a
+    /// normal number, by libm for zero, subnormals and non-finite values.
+    fn split(self) -> (Self, i32);
+    /// [`Scalar::wide_lead`]: `None` for zero and non-finite values.
+    fn lead(self) -> Option<i32>;
+    /// Whether the value is finite.
+    fn finite(self) -> bool;
+    /// The largest finite value of the sign of a non-finite one (NaN: 0).
+    fn saturate(self) -> Self;
 }
-impl FloatBits for f32 {
-    fn finite(self) -> bool {
-        self.is_finite()
-    }
-    #[inline(always)]
-    fn times_pow2(self, k: i32) -> f32 {
-        if k == 0 {
-            self
-        } else if (-126..=127).contains(&k) {
-            self * f32::from_bits(((k + 127) as u32) << 23)
-        } else {
-            libm::scalbnf(self, k)
+
+macro_rules! float_bits {
+    ($t:ty, $bits:ty, $frac:expr, $exp_mask:expr, $bias:expr, $lo:expr, $hi:expr, $scalbn:path, $frexp:path) => {
+        impl FloatBits for $t {
+            #[inline(always)]
+            fn times_pow2(self, k: i32) -> $t {
+                // k = 0 multiplies by 1.0, which folds away where k is a constant.
+                if ($lo..=$hi).contains(&k) {
+                    self * <$t>::from_bits(((k + $bias) as $bits) << $frac)
+                } else {
+                    $scalbn(self, k)
+                }
+            }
+            #[inline]
+            fn split(self) -> ($t, i32) {
+                let bits = self.to_bits();
+                let field = ((bits >> $frac) & $exp_mask) as i32;
+                if field == 0 || field == $exp_mask as i32 {
+                    return $frexp(self);
+                }
+                // The significand with the exponent of [1/2, 1): biased exponent bias - 1.
+                let m = (bits & !(($exp_mask as $bits) << $frac)) | ((($bias - 1) as $bits) << $frac);
+                (<$t>::from_bits(m), field - ($bias - 1))
+            }
+            #[inline]
+            fn lead(self) -> Option<i32> {
+                if self == 0.0 || !self.is_finite() {
+                    return None;
+                }
+                let (m, e) = self.split();
+                Some(if m == -0.5 { e - 2 } else { e - 1 })
+            }
+            #[inline(always)]
+            fn finite(self) -> bool {
+                self.is_finite()
+            }
+            #[inline]
+            fn saturate(self) -> $t {
+                if self.is_nan() {
+                    0.0
+                } else if self < 0.0 {
+                    <$t>::MIN
+                } else {
+                    <$t>::MAX
+                }
+            }
         }
-    }
-    fn saturate(self) -> f32 {
-        if self.is_nan() {
-            0.0
-        } else if self < 0.0 {
-            f32::MIN
-        } else {
-            f32::MAX
-        }
-    }
+    };
 }
-impl FloatBits for f64 {
-    fn finite(self) -> bool {
-        self.is_finite()
-    }
-    #[inline(always)]
-    fn times_pow2(self, k: i32) -> f64 {
-        if k == 0 {
-            self
-        } else if (-1022..=1023).contains(&k) {
-            self * f64::from_bits(((k + 1023) as u64) << 52)
-        } else {
-            libm::scalbn(self, k)
-        }
-    }
-    fn saturate(self) -> f64 {
-        if self.is_nan() {
-            0.0
-        } else if self < 0.0 {
-            f64::MIN
-        } else {
-            f64::MAX
-        }
-    }
-}
+float_bits!(f32, u32, 23, 0xff, 127, -126, 127, libm::scalbnf, libm::frexpf);
+float_bits!(f64, u64, 52, 0x7ff, 1023, -1022, 1023, libm::scalbn, libm::frexp);
 
 fn q62_to_f64(bits: i64) -> f64 {
     bits as f64 * (1.0 / 4_611_686_018_427_387_904.0)
@@ -592,23 +623,48 @@ fn fast_div(a: f32, b: f32) -> f32 {
     if !b.is_finite() {
         return a / b;
     }
-    let (m, e) = libm::frexpf(b);
+    let (m, e) = b.split();
     (a * micromath::F32Ext::inv(m)).times_pow2(-e)
 }
 
 /// micromath's fast `log2` on the significand in [1/2, 1), plus the exponent from the bits
 /// (micromath's approximation is kept to the range it was rated on).
 fn fast_log2(x: f32) -> f32 {
-    let (m, e) = libm::frexpf(x);
+    let (m, e) = x.split();
     micromath::F32Ext::log2(m) + e as f32
+}
+
+/// A float format with an overflow check in every rounding and quotient, as floats computed
+/// before decision 37's plain path: what [`Scalar::rerun_checked`] recomputes an overflowed
+/// fragment in. Internal to the pipeline.
+#[derive(Clone, Copy, Debug, PartialEq, PartialOrd, Default)]
+pub(crate) struct Checked<F>(pub(crate) F);
+
+/// [`Scalar::rerun_checked`] of a plain float format: the fragment's values in `$checked`
+/// (exactly), its footprint there, and that footprint's values back (exactly).
+macro_rules! rerun_in {
+    ($f:ident, $checked:ty) => {
+        Some(crate::pipeline::footprint::<$checked, E, V>(&$f.map_values(Checked)).map_values(|c: $checked| c.0))
+    };
 }
 
 impl_float!(f64, f64, "f64", |x| x, |v| v,
     sqrt: libm::sqrt, div: |a: f64, b: f64| a / b, log2: libm::log2,
-    frexp: libm::frexp, q62: q62_to_f64);
+    q62: q62_to_f64, checked: plain, rerun: |f| rerun_in!(f, Checked<f64>));
 impl_float!(f32, f32, "f32", |x| x, |v| v,
     sqrt: libm::sqrtf, div: |a: f32, b: f32| a / b, log2: libm::log2f,
-    frexp: libm::frexpf, q62: q62_to_f32);
+    q62: q62_to_f32, checked: plain, rerun: |f| rerun_in!(f, Checked<f32>));
 impl_float!(F32Fast, f32, "f32fast", |x| x.0, |v| F32Fast(v),
     sqrt: micromath::F32Ext::sqrt, div: fast_div,
-    log2: fast_log2, frexp: libm::frexpf, q62: q62_to_f32);
+    log2: fast_log2, q62: q62_to_f32,
+    checked: plain, rerun: |f| rerun_in!(f, Checked<F32Fast>));
+impl_float!(Checked<f64>, f64, "f64", |x| x.0, |v| Checked(v),
+    sqrt: libm::sqrt, div: |a: f64, b: f64| a / b, log2: libm::log2,
+    q62: q62_to_f64, checked: finite_or_saturated, rerun: |_f| None);
+impl_float!(Checked<f32>, f32, "f32", |x| x.0, |v| Checked(v),
+    sqrt: libm::sqrtf, div: |a: f32, b: f32| a / b, log2: libm::log2f,
+    q62: q62_to_f32, checked: finite_or_saturated, rerun: |_f| None);
+impl_float!(Checked<F32Fast>, f32, "f32fast", |x| x.0 .0, |v| Checked(F32Fast(v)),
+    sqrt: micromath::F32Ext::sqrt, div: fast_div,
+    log2: fast_log2, q62: q62_to_f32,
+    checked: finite_or_saturated, rerun: |_f| None);
