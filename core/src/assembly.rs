@@ -37,17 +37,19 @@ fn max_real<S: Scalar>(a: Real<S>, b: Real<S>) -> Real<S> {
 
 /// Step 10, N: the smallest power of two `p <= max_aniso` with `p max(L2, 1) >= max(L1, 1)`
 /// (no division); if none, N = max_aniso and `aniso_clamped`. Returns log2 N.
+/// With the leading bits a of max(L1, 1) and b of max(L2, 1) (both positive), `2^k L2 >= L1`
+/// holds for every k > a - b and for none below a - b, so one exact comparison at
+/// `k0 = max(a - b, 0)` decides between k0 and k0 + 1.
 pub fn probe_count_log2<S: Scalar>(l: &[Real<S>; 2], max_aniso_log2: u32, flags: &mut Flags) -> u32 {
     let one = math::int_real::<S>(1);
-    let l1 = max_real(l[0], one);
-    let l2 = max_real(l[1], one);
-    for k in 0..=max_aniso_log2 {
-        if math::cmp_terms(l2.term(0).scaled(k as i32), l1.term(0)).is_ge() {
-            return k;
-        }
+    let (l1, l2) = (max_real(l[0], one).term(0), max_real(l[1], one).term(0));
+    let k0 = l1.lead_at().saturating_sub(l2.lead_at()).max(0);
+    let k = if math::cmp_terms(l2.scaled(k0), l1).is_ge() { k0 } else { k0.saturating_add(1) };
+    if k > max_aniso_log2 as i32 {
+        flags.insert(Flags::ANISO_CLAMPED);
+        return max_aniso_log2;
     }
-    flags.insert(Flags::ANISO_CLAMPED);
-    max_aniso_log2
+    k as u32
 }
 
 /// Step 10, lod: `log2(max(L2, L1 / max_aniso))`, 0 when the argument is under one texel,

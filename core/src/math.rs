@@ -386,8 +386,9 @@ pub fn cmp_terms<S: Scalar>(a: Term<S>, b: Term<S>) -> Ordering {
 
 impl<S: Scalar> Term<S> {
     /// The value's leading bit (meaningful for nonzero terms): for one sign it orders the
-    /// magnitudes, as `floor(log2 |value|)` would.
-    fn lead_at(&self) -> i32 {
+    /// magnitudes, as `floor(log2 |value|)` would; a positive value lies in
+    /// [2^lead, 2^(lead+1)).
+    pub fn lead_at(&self) -> i32 {
         S::wide_lead(self.wide).unwrap_or(i32::MIN / 2).saturating_add(self.exp.get())
     }
 }

@@ -139,3 +139,44 @@ fn fixed_normalisation_equals_its_definition() {
     };
     check::<I32F32, i128>(&mut wide128);
 }
+
+/// N from the leading bits and one comparison is the smallest k of the doubling loop
+/// (`2^k max(L2, 1) >= max(L1, 1)`, k <= max_aniso_log2, else clamped), on a grid of axes
+/// from 2^-6 to 2^20 texels with mantissas across [1/2, 1), in fixed point and floats.
+#[test]
+fn probe_count_equals_the_doubling_loop() {
+    use footprint_core::assembly::probe_count_log2;
+    use footprint_core::Flags;
+    fn check<S: Scalar>() {
+        let one = math::int_real::<S>(1);
+        let max = |a: Real<S>| if math::cmp_reals(&a, &one).is_lt() { one } else { a };
+        let real = |m: i64, e: i32| Block::<S, 1>::from_parts([S::from_q62(m << 54)], e);
+        for (m1, m2) in [(128, 128), (128, 255), (255, 128), (200, 129), (129, 200), (255, 255)] {
+            for e1 in -6..20 {
+                for e2 in -6..=e1 {
+                    for max_aniso_log2 in [0, 1, 4, 16] {
+                        let l = [real(m1, e1), real(m2, e2)];
+                        let mut flags = Flags::NONE;
+                        let n = probe_count_log2(&l, max_aniso_log2, &mut flags);
+                        let (l1, l2) = (max(l[0]), max(l[1]));
+                        let looped = (0..=max_aniso_log2)
+                            .find(|&k| math::cmp_terms(l2.term(0).scaled(k as i32), l1.term(0)).is_ge());
+                        assert_eq!(
+                            n,
+                            looped.unwrap_or(max_aniso_log2),
+                            "{} {m1}@{e1} {m2}@{e2} {max_aniso_log2}",
+                            S::NAME
+                        );
+                        assert_eq!(flags.contains(Flags::ANISO_CLAMPED), looped.is_none(), "{}", S::NAME);
+                    }
+                }
+            }
+        }
+    }
+    check::<I16F16>();
+    check::<I4F12>();
+    check::<I1F15>();
+    check::<I32F32>();
+    check::<f32>();
+    check::<f64>();
+}
