@@ -274,7 +274,8 @@ fn run<S: Scalar, E: Effects, V: Eigenvectors, T: Sink<S>>(fragment: &Fragment<S
     // Bounded so that no shift, exponent or probe offset can overflow (absurd sizes anyway).
     let (fs, max_aniso_log2) = (f.face_size_log2.min(30), f.max_aniso_log2.min(16));
     sink.put(|t| {
-        t.input = renormalised::<S, E>(fragment);
+        // Fixed point has renormalised the inputs above; floats do it only for the trace.
+        t.input = if S::Exp::CARRIED { *f } else { renormalised::<S, E>(fragment) };
         t.normal = t.input.n;
     });
     if !inputs_finite::<S, E>(fragment) {
