@@ -13,11 +13,23 @@ use proptest::prelude::*;
 /// Whether the reference sits so close to `flag`'s threshold that the format's bounds allow
 /// either decision (anisotropy at max_aniso, lod at log2 face_size, a face tie at an edge:
 /// the core ties when the two largest components of its rounded ray are equal; backfacing
-/// within 64 units of resolution of grazing, the margin of the grazing test in stability.rs).
-fn marginal(flag: Flags, f: &FragmentF64, r: &FootprintF64, b: &Bounds, format: Format) -> bool {
-    if flag == Flags::BACKFACING {
+/// within 64 units of resolution of grazing, the margin of the grazing test in stability.rs;
+/// an exactly isotropic K, which the core `fp` may round to one anisotropic within the
+/// format's K bound).
+pub(crate) fn marginal(
+    flag: Flags,
+    f: &FragmentF64,
+    r: &FootprintF64,
+    fp: &FootprintF64,
+    b: &Bounds,
+    resolution: f64,
+) -> bool {
+    if flag == Flags::ISOTROPIC {
+        let [a, kb, c] = fp.k;
+        (c - a).abs() + 2.0 * kb.abs() <= b.k_rel * (a + c)
+    } else if flag == Flags::BACKFACING {
         // The cosine of the angle between the view ray and the reference's perturbed normal.
-        f.v.normalize().dot(reference::surface(f).n.normalize()).abs() <= 64.0 * format.resolution()
+        f.v.normalize().dot(reference::surface(f).n.normalize()).abs() <= 64.0 * resolution
     } else if flag == Flags::FACE_TIE {
         1.0 - r.uv[0].abs().max(r.uv[1].abs()) <= b.uv_abs
     } else if flag == Flags::ANISO_CLAMPED {
@@ -42,7 +54,7 @@ fn agrees_with_reference(format: Format) {
         }
         let differ = Flags(fp.flags ^ r.flags);
         prop_assert!(
-            Flags::ALL.iter().all(|(flag, _)| !differ.contains(*flag) || marginal(*flag, &f, &r, &b, format)),
+            Flags::ALL.iter().all(|(flag, _)| !differ.contains(*flag) || marginal(*flag, &f, &r, &fp, &b, format.resolution())),
             "flags {:?} vs reference {:?}", Flags(fp.flags).names().collect::<Vec<_>>(), Flags(r.flags).names().collect::<Vec<_>>()
         );
         prop_assert!(e.k_rel <= b.k_rel, "K rel {} > {}", e.k_rel, b.k_rel);

@@ -3,6 +3,7 @@
 use footprint_core::EffectSet;
 use footprint_sim::formats::{self, Format, TableMode};
 use footprint_sim::fragment::{BumpF64, FootprintF64, FragmentF64};
+use footprint_sim::mixed::MixedFormat;
 use glam::{DMat3, DQuat, DVec3};
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
@@ -58,10 +59,11 @@ pub fn fragment(v: [f64; 3], n: [f64; 3]) -> FragmentF64 {
 /// 1 <= N <= max_aniso, lambda1 >= lambda2 >= 0, uv in [-1, 1], K positive semi-definite).
 /// f32fast's reciprocal errs by up to 12.5 %, so its uv may leave the face by that much;
 /// K is positive semi-definite within the rounding of its entries.
-pub fn assert_well_formed(fp: &FootprintF64, f: &FragmentF64, format: Format, what: &str) {
-    let uv_slack = if format == Format::F32fast { 0.15 } else { 0.0 };
-    let psd_slack = 8.0 * format.resolution();
-    let top_lod = (f.face_size.trailing_zeros() as f64).min(format.plain_max());
+pub fn assert_well_formed(fp: &FootprintF64, f: &FragmentF64, limits: impl Into<Limits>, what: &str) {
+    let limits = limits.into();
+    let uv_slack = if limits.fast { 0.15 } else { 0.0 };
+    let psd_slack = 8.0 * limits.resolution;
+    let top_lod = (f.face_size.trailing_zeros() as f64).min(limits.plain_max);
     let all = fp.uv.iter().chain(&fp.k).chain(&fp.axes).chain(&fp.major).chain([&fp.lod]);
     for x in all {
         assert!(x.is_finite(), "{what}: non-finite output in {fp:?}");
@@ -75,6 +77,29 @@ pub fn assert_well_formed(fp: &FootprintF64, f: &FragmentF64, format: Format, wh
     // PSD within rounding of the entries' own magnitude.
     assert!(a * c - b * b >= -psd_slack * (a + c) * (a + c), "{what}: K indefinite {:?}", fp.k);
     assert!(fp.face < 6, "{what}: face {}", fp.face);
+}
+
+/// What [`assert_well_formed`] allows a format: its mantissa resolution, largest plain
+/// value and whether it uses fast approximations.
+pub struct Limits {
+    /// The unit in the last place of a block mantissa.
+    pub resolution: f64,
+    /// The largest plain value.
+    pub plain_max: f64,
+    /// Fast approximations (f32fast): uv may leave the face by 15 %.
+    pub fast: bool,
+}
+
+impl From<Format> for Limits {
+    fn from(f: Format) -> Self {
+        Limits { resolution: f.resolution(), plain_max: f.plain_max(), fast: f == Format::F32fast }
+    }
+}
+
+impl From<MixedFormat> for Limits {
+    fn from(f: MixedFormat) -> Self {
+        Limits { resolution: f.resolution(), plain_max: f.plain_max(), fast: f == MixedFormat::F32fast }
+    }
 }
 
 /// A vector with components uniform in [-1, 1] scaled by 10^[lo, hi).

@@ -23,6 +23,7 @@ pub mod flags;
 pub mod frame;
 pub mod intmath;
 pub mod math;
+pub mod mixed;
 pub mod normal;
 pub mod pipeline;
 pub mod reflect;

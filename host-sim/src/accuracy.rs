@@ -10,9 +10,11 @@ use crate::demo;
 use crate::formats::{Format, TableMode};
 use crate::fragment::{FootprintF64, FragmentF64};
 use crate::hard;
+use crate::mixed::{HostNum, MixedFormat};
 use crate::reference;
 use crate::render::{self, Params};
 use footprint_core::eigen::Eigenvectors;
+use footprint_core::mixed::{self, Num};
 use footprint_core::{with_effects, EffectSet, Effects, Flags, Fragment, Scalar};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -308,6 +310,24 @@ pub fn measured<S: Scalar, E: Effects, V: Eigenvectors>(frags: &[Fragment<S>], c
     for f in frags.iter().cycle().take(count) {
         std::hint::black_box(footprint_core::footprint::<S, E, V>(std::hint::black_box(f)));
     }
+}
+
+/// [`measured`] for the mixed pipeline (decision 39).
+#[inline(never)]
+pub fn measured_mixed<F: Num, E: Effects, V: mixed::Eigenvectors>(frags: &[mixed::Fragment<F>], count: usize) {
+    for f in frags.iter().cycle().take(count) {
+        std::hint::black_box(mixed::footprint::<F, E, V>(std::hint::black_box(f)));
+    }
+}
+
+/// [`cost_loop`] for the mixed pipeline: [`measured_mixed`] on the cost fragments.
+pub fn cost_loop_mixed(format: MixedFormat, mode: TableMode, effects: EffectSet, count: usize) {
+    fn inner<F: HostNum, V: mixed::Eigenvectors>(effects: EffectSet, count: usize) {
+        let frags: Vec<mixed::Fragment<F>> =
+            cost_fragments(effects).iter().map(|f| crate::mixed::fragment::<F>(f).0).collect();
+        with_effects!(effects, E => measured_mixed::<F, E, V>(&frags, count))
+    }
+    crate::with_mixed!(format, F => crate::with_table!(mode, V => inner::<F, V>(effects, count)))
 }
 
 /// Where callgrind writes no profile.

@@ -6,6 +6,7 @@
 //! face) and no `saturated` flag is raised.
 
 use crate::formats::Format;
+use crate::mixed::MixedFormat;
 
 /// Bounds on the measures of [`crate::compare::Errors`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,5 +41,48 @@ pub fn bounds(format: Format) -> Option<Bounds> {
         Format::I4f12 => b(0.3, 0.15, 0.05, 0.5, 5.0, 2e-3),
         // No integer bit: lod >= 1 saturates (flagged); the other measures hold.
         Format::I1f15 => b(4e-2, 2e-2, 1.5e-2, f64::INFINITY, 1.0, 1e-4),
+    }
+}
+
+/// The documented bounds of a mixed-pipeline format (decision 39), measured by the same
+/// `error_bounds` run (100,000 fragments, seed 7) and set above its worst case; each is no
+/// looser than the bounds of every format it succeeds ([`MixedFormat::succeeds`]), which a
+/// test checks. The lod of fx64 and fx32 keeps 12 fraction bits (floored), fx16's 10.
+pub fn mixed_bounds(format: MixedFormat) -> Option<Bounds> {
+    let b = |k_rel, axes_rel, uv_abs, lod_abs, angle_deg, unit_abs| {
+        Some(Bounds { k_rel, axes_rel, uv_abs, lod_abs, angle_deg, unit_abs })
+    };
+    match format {
+        MixedFormat::F64 => bounds(Format::F64),
+        MixedFormat::F32 => bounds(Format::F32),
+        MixedFormat::F32fast => None,
+        MixedFormat::Fx64 => b(1e-12, 1e-12, 1e-12, 5e-4, 1e-9, 1e-12),
+        MixedFormat::Fx32 => b(5e-6, 2e-6, 5e-7, 5e-4, 2e-4, 1e-7),
+        MixedFormat::Fx16 => b(4e-2, 2e-2, 1.5e-2, 0.1, 1.0, 1e-4),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every mixed format's bounds are at least as tight as those of the formats it succeeds.
+    #[test]
+    fn successors_meet_their_predecessors_bounds() {
+        for format in MixedFormat::ALL {
+            let Some(new) = mixed_bounds(format) else { continue };
+            for old in format.succeeds() {
+                let old = bounds(*old).expect("a format with bounds succeeds one with bounds");
+                let pairs = [
+                    (new.k_rel, old.k_rel),
+                    (new.axes_rel, old.axes_rel),
+                    (new.uv_abs, old.uv_abs),
+                    (new.lod_abs, old.lod_abs),
+                    (new.angle_deg, old.angle_deg),
+                    (new.unit_abs, old.unit_abs),
+                ];
+                assert!(pairs.iter().all(|(n, o)| n <= o), "{format:?}: {new:?} looser than {old:?}");
+            }
+        }
     }
 }

@@ -15,6 +15,7 @@ pub mod fragment;
 pub mod geometry;
 pub mod hard;
 pub mod imaging;
+pub mod mixed;
 pub mod ops;
 pub mod reference;
 pub mod render;

@@ -130,6 +130,20 @@ enum Command {
         /// Fragments to evaluate.
         count: usize,
     },
+    /// (Internal) `cost` for the mixed pipeline (decision 39).
+    #[command(hide = true)]
+    CostMixed {
+        /// Format.
+        #[arg(value_enum)]
+        format: footprint_sim::mixed::MixedFormat,
+        /// Table.
+        #[arg(value_parser = TableMode::parse)]
+        table: TableMode,
+        /// Effect set: aperture, +curvature, +bump, +rotation.
+        effects: String,
+        /// Fragments to evaluate.
+        count: usize,
+    },
     /// Render every built-in scene (host-sim/scenes) and write images and report.md.
     Demo {
         /// Output folder.
@@ -196,6 +210,13 @@ fn main() -> ExitCode {
         Command::Cost { format, table, effects, count } => match footprint_sim::accuracy::effect_set(&effects) {
             Some(set) => {
                 footprint_sim::accuracy::cost_loop(format, table, set, count);
+                ExitCode::SUCCESS
+            }
+            None => fail(format!("unknown effect set {effects:?}")),
+        },
+        Command::CostMixed { format, table, effects, count } => match footprint_sim::accuracy::effect_set(&effects) {
+            Some(set) => {
+                footprint_sim::accuracy::cost_loop_mixed(format, table, set, count);
                 ExitCode::SUCCESS
             }
             None => fail(format!("unknown effect set {effects:?}")),

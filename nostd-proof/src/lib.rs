@@ -6,6 +6,7 @@
 use core::hint::black_box;
 use fixed::types::{I16F16, I1F15, I32F32, I4F12, I8F24};
 use footprint_core::math::Block;
+use footprint_core::mixed::{self, Num};
 use footprint_core::{Aperture, Curved, Exact, Footprint, Fragment, Full, Scalar, Table, With};
 
 /// A fragment whose every mantissa comes through `black_box`.
@@ -48,6 +49,38 @@ pub fn exercise<S: Scalar>(seed: S) {
     black_box(footprint_core::trace::<S, Full, Table<10>>(&f));
 }
 
+/// A mixed-pipeline fragment whose every mantissa and exponent comes through `black_box`.
+pub fn opaque_mixed<F: Num>(seed: F) -> mixed::Fragment<F> {
+    let m = |_: u8| black_box(seed);
+    let v3 = |i| mixed::Block::new([m(i), m(i + 1), m(i + 2)], black_box(i as i32 - 20));
+    mixed::Fragment {
+        v: v3(0),
+        dv_dx: v3(3),
+        dv_dy: v3(6),
+        n: v3(9),
+        dn_dx: v3(12),
+        dn_dy: v3(15),
+        h: v3(18),
+        b: mixed::Block::new([m(21), m(22)], black_box(0)),
+        rough: v3(23),
+        rotation: [[m(26), m(27), m(28)], [m(29), m(30), m(31)], [m(32), m(33), m(34)]],
+        face_size_log2: black_box(9),
+        max_aniso_log2: black_box(4),
+        pixel_radius: mixed::Block::new([m(35)], black_box(0)),
+    }
+}
+
+/// The mixed pipeline (decision 39) in every effect set and eigenvector mode.
+pub fn exercise_mixed<F: Num>(seed: F) {
+    let f = opaque_mixed(seed);
+    black_box(mixed::footprint::<F, Aperture, Table<10>>(&f));
+    black_box(mixed::footprint::<F, Curved, Table<16>>(&f));
+    black_box(mixed::footprint::<F, With<true, true, false>, Table<32>>(&f));
+    black_box(mixed::footprint::<F, With<false, false, true>, Table<64>>(&f));
+    black_box(mixed::footprint::<F, Full, Exact>(&f));
+    black_box(mixed::footprint::<F, Full, Table<10>>(&f));
+}
+
 /// Planted faults for the negative controls.
 pub fn planted() {
     #[cfg(feature = "planted-panic")]
@@ -80,6 +113,9 @@ pub fn exercise_fixed() {
     exercise(I8F24::from_bits(1 << 22));
     exercise(I4F12::from_bits(1 << 10));
     exercise(I1F15::from_bits(1 << 13));
+    exercise_mixed(1i64 << 61);
+    exercise_mixed(1i32 << 29);
+    exercise_mixed(1i16 << 13);
 }
 
 /// The core in every float format.
@@ -87,6 +123,9 @@ pub fn exercise_floats() {
     exercise(0.25f64);
     exercise(0.25f32);
     exercise(footprint_core::F32Fast(0.25));
+    exercise_mixed(0.25f64);
+    exercise_mixed(0.25f32);
+    exercise_mixed(footprint_core::F32Fast(0.25));
 }
 
 /// Calls a function that is never defined: any panic path left after optimisation fails

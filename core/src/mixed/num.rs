@@ -1,0 +1,397 @@
+//! The one small trait the mixed pipeline computes through: words, their exact products in
+//! the next native width, and the few operations a stage needs. Fixed point: `i16`, `i32`
+//! and `i64` words with `i32`, `i64` and `i128` accumulators (no `i128` for any word of 32
+//! bits or less); the binary point of each value is fixed by its site ([`super`]), so every
+//! shift below is a constant once inlined. Floats: every representation change is the
+//! identity and every operation the plain float operation.
+
+use crate::intmath;
+use crate::scalar::{Exponent, F32Fast, Implicit};
+use core::fmt::Debug;
+
+/// A number format of the mixed pipeline.
+pub trait Num: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static {
+    /// Products and sums: the next native width (fixed), the float itself (floats).
+    type Acc: Copy + PartialEq + PartialOrd + Debug;
+    /// How a block keeps its exponent: `i32` (fixed), nothing (floats).
+    type Exp: Exponent;
+    /// A divisor prepared for several quotients (one reciprocal per shared divisor).
+    type Divisor: Copy;
+    /// Name on the command line.
+    const NAME: &'static str;
+    /// Word bits (fixed), 0 (floats: no binary point).
+    const BITS: i32;
+    /// Zero.
+    const ZERO: Self;
+    /// Zero of the accumulator.
+    const ACC_ZERO: Self::Acc;
+
+    /// The exact product (floats: rounded).
+    fn mul(a: Self, b: Self) -> Self::Acc;
+    /// `a` as an accumulator of the same binary point.
+    fn widen(a: Self) -> Self::Acc;
+    /// `a + b` (fixed: wrapping, the sites' ranges keep it exact).
+    fn add(a: Self::Acc, b: Self::Acc) -> Self::Acc;
+    /// `-a` (fixed: wrapping).
+    fn neg(a: Self::Acc) -> Self::Acc;
+    /// The binary point moved: `floor(a * 2^k)` (fixed; `k > 0` exact where the site's range
+    /// leaves room), the identity (floats).
+    fn requant(a: Self::Acc, k: i32) -> Self::Acc;
+    /// The value times `2^k`: a shift (fixed; floor for `k < 0`), a multiply (floats).
+    fn times_pow2(a: Self::Acc, k: i32) -> Self::Acc;
+    /// `floor(a 2^-k)` (fixed: an arithmetic shift, at most the width), `a 2^-k` (floats).
+    fn shr(a: Self::Acc, k: u32) -> Self::Acc;
+    /// The accumulator as a word (fixed: its low bits, the site's range keeps it exact).
+    fn narrow(a: Self::Acc) -> Self;
+    /// Accumulators at binary point `frac` normalised together: `None` if all are zero,
+    /// else mantissas `m` at the mantissa point and `k` with `m * 2^(k - M) = floor(a *
+    /// 2^-frac)` to the mantissa's last bit, the largest `|m|` in [1/2, 1) (or `m = -1`).
+    /// Floats: the values and 0.
+    fn normalise<const N: usize>(a: [Self::Acc; N], frac: i32) -> Option<([Self; N], i32)>;
+    /// `floor(log2 |a|)` of a nonzero accumulator as an integer (fixed; the bits that differ
+    /// from the sign), of its value (floats).
+    fn lead(a: Self::Acc) -> i32;
+    /// `floor(sqrt(a))` (0 for `a <= 0`), the range keeping it inside the word.
+    fn sqrt(a: Self::Acc) -> Self;
+    /// `d` prepared as a divisor, `None` for zero.
+    fn divisor(d: Self) -> Option<Self::Divisor>;
+    /// `trunc(n / d)` (floats: the rounded quotient), the range keeping it inside the word.
+    fn quotient(n: Self::Acc, d: &Self::Divisor) -> Self;
+    /// A constant `bits / 2^62` at binary point `frac`, rounded to nearest (ties up).
+    fn constant(bits: i64, frac: i32) -> Self;
+    /// A small integer at binary point `frac` (exact where it fits).
+    fn int(i: i32, frac: i32) -> Self;
+    /// Whether the value is finite (always, in fixed point).
+    fn is_finite(self) -> bool;
+    /// `log2 m` in [-1, 0) for a mantissa `m` in [1/2, 1), floored to `bits` fraction bits,
+    /// by the squaring recurrence on `2m` (fixed; floats compute it), at binary point `frac`.
+    fn log2_mantissa(m: Self, bits: u32, frac: i32) -> Self;
+    /// The largest value of the sign of `negative`.
+    fn saturated(negative: bool) -> Self;
+}
+
+/// The mantissa binary point of `F`: word bits minus 2 (a sign and one spare integer bit).
+pub const fn mantissa_frac(bits: i32) -> i32 {
+    bits - 2
+}
+
+/// `floor(sqrt(a))` of a `u64`, in 32-bit arithmetic when it fits, else multiply-only.
+#[inline]
+fn sqrt_u64(a: u64) -> u64 {
+    match u32::try_from(a) {
+        Ok(small) => small.isqrt() as u64,
+        Err(_) => intmath::sqrt_floor(a) as u64,
+    }
+}
+
+/// The divisor of the 32-bit format: a reciprocal where 64-bit division is a software
+/// routine (32-bit targets), the word itself where it is one instruction.
+#[cfg(target_pointer_width = "32")]
+type Divisor32 = intmath::Reciprocal;
+#[cfg(not(target_pointer_width = "32"))]
+type Divisor32 = i64;
+
+#[cfg(target_pointer_width = "32")]
+#[inline]
+fn divisor32(d: i32) -> Option<Divisor32> {
+    intmath::Reciprocal::new(d)
+}
+#[cfg(not(target_pointer_width = "32"))]
+#[inline]
+fn divisor32(d: i32) -> Option<Divisor32> {
+    (d != 0).then_some(d as i64)
+}
+
+#[cfg(target_pointer_width = "32")]
+#[inline]
+fn quotient32(n: i64, d: &Divisor32) -> i32 {
+    d.quotient(n).0
+}
+#[cfg(not(target_pointer_width = "32"))]
+#[inline]
+fn quotient32(n: i64, d: &Divisor32) -> i32 {
+    n.checked_div(*d).unwrap_or(0) as i32
+}
+
+macro_rules! impl_fixed {
+    ($word:ty, $acc:ty, $uacc:ty, $name:expr, divisor: $div:ty, |$d:ident| $make:expr,
+     |$n:ident, $q:ident| $quot:expr, sqrt: |$s:ident| $sqrt:expr) => {
+        impl Num for $word {
+            type Acc = $acc;
+            type Exp = i32;
+            type Divisor = $div;
+            const NAME: &'static str = $name;
+            const BITS: i32 = <$word>::BITS as i32;
+            const ZERO: Self = 0;
+            const ACC_ZERO: $acc = 0;
+
+            #[inline(always)]
+            fn mul(a: Self, b: Self) -> $acc {
+                a as $acc * b as $acc
+            }
+            #[inline(always)]
+            fn widen(a: Self) -> $acc {
+                a as $acc
+            }
+            #[inline(always)]
+            fn add(a: $acc, b: $acc) -> $acc {
+                a.wrapping_add(b)
+            }
+            #[inline(always)]
+            fn neg(a: $acc) -> $acc {
+                a.wrapping_neg()
+            }
+            #[inline(always)]
+            fn requant(a: $acc, k: i32) -> $acc {
+                Self::times_pow2(a, k)
+            }
+            #[inline(always)]
+            fn times_pow2(a: $acc, k: i32) -> $acc {
+                const TOP: u32 = <$acc>::BITS - 1;
+                if k >= 0 {
+                    a << (k as u32).min(TOP)
+                } else {
+                    a >> k.unsigned_abs().min(TOP)
+                }
+            }
+            #[inline(always)]
+            fn shr(a: $acc, k: u32) -> $acc {
+                a >> k.min(<$acc>::BITS - 1)
+            }
+            #[inline(always)]
+            fn narrow(a: $acc) -> Self {
+                a as $word
+            }
+            #[inline]
+            fn normalise<const N: usize>(a: [$acc; N], frac: i32) -> Option<([Self; N], i32)> {
+                // One leading-bit search on the OR of the magnitudes (`!x` for x < 0 holds
+                // the bits that differ from the sign), one shift for all.
+                let bits = a.iter().fold(0, |acc, x| acc | (*x ^ (*x >> (<$acc>::BITS - 1))) as $uacc);
+                if bits == 0 && a.iter().all(|x| *x == 0) {
+                    return None;
+                }
+                let significant = (<$uacc>::BITS - bits.leading_zeros()) as i32;
+                let shift = significant - mantissa_frac(<Self as Num>::BITS);
+                let m = if shift >= 0 { a.map(|x| (x >> shift) as $word) } else { a.map(|x| (x << -shift) as $word) };
+                Some((m, shift + mantissa_frac(<Self as Num>::BITS) - frac))
+            }
+            #[inline(always)]
+            fn lead(a: $acc) -> i32 {
+                let significant = (a ^ (a >> (<$acc>::BITS - 1))) as $uacc;
+                (<$uacc>::BITS - significant.leading_zeros()) as i32 - 1
+            }
+            #[inline]
+            fn sqrt(a: $acc) -> Self {
+                if a <= 0 {
+                    return 0;
+                }
+                let $s = a as $uacc;
+                ($sqrt) as $word
+            }
+            #[inline(always)]
+            fn divisor(d: Self) -> Option<$div> {
+                let $d = d;
+                $make
+            }
+            #[inline(always)]
+            fn quotient(n: $acc, d: &$div) -> Self {
+                let ($n, $q) = (n, d);
+                $quot
+            }
+            #[inline]
+            fn constant(bits: i64, frac: i32) -> Self {
+                // Round to nearest, ties up: (bits + 2^(61 - frac)) >> (62 - frac).
+                let raw =
+                    if frac >= 62 { (bits as $acc) << (frac - 62) } else { (((bits >> (61 - frac)) + 1) >> 1) as $acc };
+                raw as $word
+            }
+            #[inline(always)]
+            fn int(i: i32, frac: i32) -> Self {
+                ((i as $acc) << frac) as $word
+            }
+            #[inline(always)]
+            fn is_finite(self) -> bool {
+                true
+            }
+            #[inline]
+            fn log2_mantissa(m: Self, bits: u32, frac: i32) -> Self {
+                // log2 m = log2(2m) - 1; each step squares y = 2m in [1, 2) (mantissa point M,
+                // value y/2 in [1/2, 1)): t = y^2 >= 2 gives bit 1 and y = t/2, else bit 0.
+                let mf = mantissa_frac(<Self as Num>::BITS);
+                let mut y = m as $acc;
+                let mut out: $acc = -(1 << frac);
+                let mut bit = 1;
+                while bit <= bits {
+                    let t = (y * y) >> (mf - 1);
+                    if t >= (1 << mf) {
+                        y = t >> 1;
+                        out += 1 << (frac - bit as i32);
+                    } else {
+                        y = t;
+                    }
+                    bit += 1;
+                }
+                out as $word
+            }
+            #[inline]
+            fn saturated(negative: bool) -> Self {
+                if negative {
+                    <$word>::MIN
+                } else {
+                    <$word>::MAX
+                }
+            }
+        }
+    };
+}
+
+impl_fixed!(i16, i32, u32, "fx16", divisor: i32, |d| (d != 0).then_some(d as i32),
+    |n, d| n.checked_div(*d).unwrap_or(0) as i16, sqrt: |a| a.isqrt());
+impl_fixed!(i32, i64, u64, "fx32", divisor: Divisor32, |d| divisor32(d),
+    |n, d| quotient32(n, d), sqrt: |a| sqrt_u64(a));
+impl_fixed!(i64, i128, u128, "fx64", divisor: i128, |d| (d != 0).then_some(d as i128),
+    |n, d| n.checked_div(*d).unwrap_or(0) as i64, sqrt: |a| a.isqrt());
+
+macro_rules! impl_float {
+    ($t:ty, $raw:ty, $name:expr, |$x:ident| $get:expr, |$v:ident| $make:expr,
+     sqrt: $sqrt:expr, div: $div:expr, log2: $log2:expr, pow2: $pow2:path, ilogb: $ilogb:path) => {
+        impl Num for $t {
+            type Acc = $raw;
+            type Exp = Implicit;
+            type Divisor = $raw;
+            const NAME: &'static str = $name;
+            const BITS: i32 = 0;
+            const ZERO: Self = {
+                let $v: $raw = 0.0;
+                $make
+            };
+            const ACC_ZERO: $raw = 0.0;
+
+            #[inline(always)]
+            fn mul(a: Self, b: Self) -> $raw {
+                let (l, r) = (
+                    {
+                        let $x = a;
+                        $get
+                    },
+                    {
+                        let $x = b;
+                        $get
+                    },
+                );
+                l * r
+            }
+            #[inline(always)]
+            fn widen(a: Self) -> $raw {
+                let $x = a;
+                $get
+            }
+            #[inline(always)]
+            fn add(a: $raw, b: $raw) -> $raw {
+                a + b
+            }
+            #[inline(always)]
+            fn neg(a: $raw) -> $raw {
+                -a
+            }
+            #[inline(always)]
+            fn requant(a: $raw, _: i32) -> $raw {
+                a
+            }
+            #[inline(always)]
+            fn times_pow2(a: $raw, k: i32) -> $raw {
+                $pow2(a, k)
+            }
+            #[inline(always)]
+            fn shr(a: $raw, k: u32) -> $raw {
+                $pow2(a, -(k.min(1024) as i32))
+            }
+            #[inline(always)]
+            fn narrow(a: $raw) -> Self {
+                let $v = a;
+                $make
+            }
+            #[inline(always)]
+            fn normalise<const N: usize>(a: [$raw; N], _: i32) -> Option<([Self; N], i32)> {
+                Some((a.map(|$v| $make), 0))
+            }
+            #[inline(always)]
+            fn lead(a: $raw) -> i32 {
+                $ilogb(a)
+            }
+            #[inline(always)]
+            fn sqrt(a: $raw) -> Self {
+                let $v: $raw = if a > 0.0 { $sqrt(a) } else { 0.0 };
+                $make
+            }
+            #[inline(always)]
+            fn divisor(d: Self) -> Option<$raw> {
+                let $x = d;
+                let d = $get;
+                (d != 0.0).then_some(d)
+            }
+            #[inline(always)]
+            fn quotient(n: $raw, d: &$raw) -> Self {
+                let $v: $raw = $div(n, *d);
+                $make
+            }
+            #[inline(always)]
+            fn constant(bits: i64, _: i32) -> Self {
+                let $v = (bits as f64 * (1.0 / 4_611_686_018_427_387_904.0)) as $raw;
+                $make
+            }
+            #[inline(always)]
+            fn int(i: i32, _: i32) -> Self {
+                let $v = i as $raw;
+                $make
+            }
+            #[inline(always)]
+            fn is_finite(self) -> bool {
+                let $x = self;
+                ($get).is_finite()
+            }
+            #[inline(always)]
+            fn log2_mantissa(m: Self, _: u32, _: i32) -> Self {
+                let $x = m;
+                let $v: $raw = $log2($get);
+                $make
+            }
+            #[inline]
+            fn saturated(negative: bool) -> Self {
+                let $v = if negative { <$raw>::MIN } else { <$raw>::MAX };
+                $make
+            }
+        }
+    };
+}
+
+/// `x * 2^k` for a small `k` (the pipeline's factors of 2, 1/2 and its exponent-free
+/// constants): one multiply by a power of two built from its bits (folds for a constant k).
+#[inline(always)]
+fn pow2_f32(x: f32, k: i32) -> f32 {
+    x * f32::from_bits(((k.clamp(-126, 127) + 127) as u32) << 23)
+}
+#[inline(always)]
+fn pow2_f64(x: f64, k: i32) -> f64 {
+    x * f64::from_bits(((k.clamp(-1022, 1023) + 1023) as u64) << 52)
+}
+
+impl_float!(f64, f64, "f64", |x| x, |v| v, sqrt: libm::sqrt, div: |a: f64, b: f64| a / b,
+    log2: libm::log2, pow2: pow2_f64, ilogb: libm::ilogb);
+impl_float!(f32, f32, "f32", |x| x, |v| v, sqrt: libm::sqrtf, div: |a: f32, b: f32| a / b,
+    log2: libm::log2f, pow2: pow2_f32, ilogb: libm::ilogbf);
+impl_float!(F32Fast, f32, "f32fast", |x| x.0, |v| F32Fast(v), sqrt: micromath::F32Ext::sqrt,
+    div: |a: f32, b: f32| a * micromath::F32Ext::inv(b), log2: micromath::F32Ext::log2, pow2: pow2_f32,
+    ilogb: libm::ilogbf);
+
+#[cfg(test)]
+mod tests {
+    use super::Num;
+
+    #[test]
+    fn normalise_puts_the_largest_in_half_to_one() {
+        let (m, k) = <i32 as Num>::normalise([3i64 << 40, -(1i64 << 38)], 60).unwrap();
+        assert_eq!(m, [3 << 28, -(1 << 26)]);
+        assert_eq!(k, -18);
+    }
+}

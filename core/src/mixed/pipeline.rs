@@ -1,0 +1,776 @@
+//! The mixed pipeline (decision 39): method.md section 2 with block exponents only where
+//! range needs them (docs/site-ranges.md) and plain words of a fixed binary point between.
+//! Points are written `@p`: a word @p holds `raw 2^-p`; `M` is the mantissa point, `T` the
+//! wide point ([`super::wide`]). Every static site's range is stated where it is formed.
+
+use super::num::Num;
+use super::wide::{self, m_frac, t_frac, Block, Real, Wide};
+use crate::effects::Effects;
+use crate::eigen::{Exact, Table};
+use crate::face::{Face, FaceAxes};
+use crate::flags::Flags;
+use crate::scalar::Exponent;
+use crate::table::TableConstants;
+use core::cmp::Ordering;
+
+/// The point of the plain outputs lod and step: `|x| < 32` (5 integer bits and a sign).
+#[inline(always)]
+pub const fn p_frac<F: Num>() -> i32 {
+    F::BITS - 6
+}
+
+/// Fraction bits the level of detail keeps (method.md step 10; issue 10: at least 12 in
+/// 32-bit words): 12, or all the point holds.
+#[inline(always)]
+pub const fn lod_bits<F: Num>() -> u32 {
+    let p = p_frac::<F>();
+    if p < 12 {
+        p as u32
+    } else {
+        12
+    }
+}
+
+/// One fragment's inputs: every vector a normalised block of its own exponent (as
+/// [`Block::new`] makes them; the ranges of every site assume it), the rotation plain @M. Only relative exponents matter within (v, dv/dx, dv/dy) and
+/// (n_I, dn_I/dx, dn_I/dy); fields of effects the pipeline lacks are ignored.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fragment<F: Num> {
+    /// View ray v.
+    pub v: Block<F, 3>,
+    /// dv/dx.
+    pub dv_dx: Block<F, 3>,
+    /// dv/dy.
+    pub dv_dy: Block<F, 3>,
+    /// Interpolated normal n_I.
+    pub n: Block<F, 3>,
+    /// dn_I/dx.
+    pub dn_dx: Block<F, 3>,
+    /// dn_I/dy.
+    pub dn_dy: Block<F, 3>,
+    /// Bump main direction h.
+    pub h: Block<F, 3>,
+    /// Bump slopes (b1, b2).
+    pub b: Block<F, 2>,
+    /// Roughness (d1, d2, d3).
+    pub rough: Block<F, 3>,
+    /// Cube rotation A, row-major, @M.
+    pub rotation: [[F; 3]; 3],
+    /// log2 of the face size (taken as at most 30).
+    pub face_size_log2: u32,
+    /// log2 of the maximum anisotropy (taken as at most 16).
+    pub max_aniso_log2: u32,
+    /// Pixel radius rho.
+    pub pixel_radius: Real<F>,
+}
+
+/// The footprint (method.md steps 5-10).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Footprint<F: Num> {
+    /// The centre ray's face.
+    pub face: Face,
+    /// Face coordinates @M.
+    pub uv: [F; 2],
+    /// K = (a, b, c), one block, face units squared.
+    pub k: Block<F, 3>,
+    /// Semi-axes (lambda1, lambda2), one block, face units.
+    pub axes: Block<F, 2>,
+    /// r1 @M.
+    pub major: [F; 2],
+    /// Probe count N.
+    pub probes: u32,
+    /// log2 N.
+    pub probes_log2: u32,
+    /// Level of detail @P ([`p_frac`]).
+    pub lod: F,
+    /// Probe step `(lambda1 / N) r1` @P, face units.
+    pub step: [F; 2],
+    /// Status flags of method.md 2b.
+    pub flags: Flags,
+}
+
+/// How r1 is found in the mixed pipeline: the table or exactly.
+pub trait Eigenvectors: Copy + Default + Send + Sync + 'static {
+    /// r1 @M from the normalised pair (c - a, 2b) and q = |(c - a, 2b)| @M (same exponent).
+    fn major<F: Num>(d: F, b2: F, q: F) -> [F; 2];
+}
+
+/// The frame of the bump: e1, e2 @M (unit), |n_I| @(M-1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Frame<F: Num> {
+    e1: [F; 3],
+    e2: [F; 3],
+    n_len: F,
+}
+
+/// `sum a_i b_i` of mantissas @M: @2M, exact (|.| < 8 for |a_i|, |b_i| <= 1, n <= 4).
+#[inline(always)]
+fn dot<F: Num, const N: usize>(a: &[F; N], b: &[F; N]) -> F::Acc {
+    (0..N).fold(F::ACC_ZERO, |acc, i| F::add(acc, F::mul(a[i], b[i])))
+}
+
+/// `a x b` of mantissas @M: @2M, exact (|.| <= 2).
+#[inline(always)]
+fn cross<F: Num>(a: &[F; 3], b: &[F; 3]) -> [F::Acc; 3] {
+    let minor = |i: usize, j: usize| F::add(F::mul(a[i], b[j]), F::neg(F::mul(a[j], b[i])));
+    [minor(1, 2), minor(2, 0), minor(0, 1)]
+}
+
+/// An accumulator @`from` as a word @`to` (floor), the site's range keeping it inside.
+#[inline(always)]
+fn word<F: Num>(a: F::Acc, from: i32, to: i32) -> F {
+    F::narrow(F::requant(a, to - from))
+}
+
+/// Accumulators @`frac` with exponent `e`, normalised into a block.
+#[inline(always)]
+fn block<F: Num, const N: usize>(a: [F::Acc; N], frac: i32, e: i32) -> Block<F, N> {
+    match F::normalise(a, frac) {
+        Some((m, k)) => Block { m, e: F::Exp::new(e).plus(k) },
+        None => Block::ZERO,
+    }
+}
+
+/// `x_i / d` for words `x` @`fx` and a positive divisor `d` @`fd`, quotients @`to`
+/// (truncated), one prepared divisor for all.
+#[inline(always)]
+fn quotients<F: Num, const N: usize>(x: [F::Acc; N], fx: i32, d: F, fd: i32, to: i32) -> [F; N] {
+    match F::divisor(d) {
+        Some(div) => x.map(|a| F::quotient(F::requant(a, to + fd - fx), &div)),
+        None => [F::ZERO; N],
+    }
+}
+
+/// `x / |x|` of a nonzero pair of accumulators @`frac`: normalised, the root of the exact
+/// square rounded to nearest (in [1/2, sqrt 2) @M), quotients @M rounded to nearest (ties
+/// away from zero): r1 within about one unit of a unit vector.
+#[inline(always)]
+fn unit2<F: Num>(x: [F::Acc; 2], frac: i32) -> [F; 2] {
+    let m_f = m_frac::<F>();
+    let Some((m, _)) = F::normalise(x, frac) else {
+        return [F::ZERO; 2];
+    };
+    let mm = dot(&m, &m);
+    let len = F::sqrt(mm);
+    // round(sqrt(a)) = r + 1 where a - r^2 > r (r the floor root): (r + 1/2)^2 = r^2 + r + 1/4.
+    let len = if F::Exp::CARRIED && F::add(mm, F::neg(F::mul(len, len))) > F::widen(len) {
+        F::narrow(F::add(F::widen(len), F::widen(F::int(1, 0))))
+    } else {
+        len
+    };
+    let half = F::shr(F::widen(len), 1);
+    let rounded = m.map(|x| {
+        let n = F::requant(F::widen(x), m_f);
+        if !F::Exp::CARRIED {
+            n
+        } else if x < F::ZERO {
+            F::add(n, F::neg(half))
+        } else {
+            F::add(n, half)
+        }
+    });
+    quotients(rounded, 2 * m_f, len, m_f, m_f)
+}
+
+/// Step 1 (Appendix A): e1 = (h x n)/|h x n|, e2 = n x e1 / |n|, |n_I|; the frame fallback
+/// when `|h x n|^2 <= 2^-20 |h|^2 |n|^2` (method.md 2b).
+#[inline(always)]
+fn frame<F: Num>(n: &[F; 3], h: &[F; 3], flags: &mut Flags) -> Frame<F> {
+    let (m, t) = (m_frac::<F>(), t_frac::<F>());
+    let nn = dot(n, n); // @2M, [1/4, 3)
+    let normalised_cross = |a: &[F; 3]| F::normalise(cross(a, n), 2 * m);
+    let parallel = match normalised_cross(h) {
+        None => None,
+        Some((c, k)) => {
+            // |c|^2 2^2k against |h|^2 |n|^2 2^-20: both @T, compared exactly.
+            let cc = Wide { a: F::requant(dot(&c, &c), t - 2 * m), e: F::Exp::new(2 * k) };
+            let (hh, nn) = (word::<F>(dot(h, h), 2 * m, m - 2), word::<F>(nn, 2 * m, m - 2));
+            let bound = Wide::product(hh, m - 2, nn, m - 2, F::Exp::ZERO).scaled(-20);
+            wide::cmp(&cc, &bound).is_gt().then_some(c)
+        }
+    };
+    let c = parallel.unwrap_or_else(|| {
+        flags.insert(Flags::FRAME_FALLBACK);
+        // The axis of n's smallest |component|, ties x over y over z.
+        let mag = |i: usize| {
+            let w = F::widen(n[i]);
+            if w < F::ACC_ZERO {
+                F::neg(w)
+            } else {
+                w
+            }
+        };
+        let axis = if mag(0) <= mag(1) && mag(0) <= mag(2) {
+            0
+        } else if mag(1) <= mag(2) {
+            1
+        } else {
+            2
+        };
+        let mut a = [F::ZERO; 3];
+        a[axis] = F::int(1, m);
+        normalised_cross(&a).map_or([F::ZERO; 3], |(c, _)| c)
+    });
+    let c_len = F::sqrt(F::requant(dot(&c, &c), -2)); // @(M-1), [1/2, sqrt 3)
+    let e1 = quotients(c.map(F::widen), m, c_len, m - 1, m);
+    let n_len = F::sqrt(F::requant(nn, -2)); // @(M-1)
+    let e2 = quotients(cross(n, &e1), 2 * m, n_len, m - 1, m);
+    Frame { e1, e2, n_len }
+}
+
+/// `x y 2^k` for words `x` @`fx` and `y` @`fy`, at the wide point (floor; exact where
+/// `fx + fy - k <= T`): one shift in fixed point, a multiply by `2^k` in floats.
+#[inline(always)]
+fn prod<F: Num>(x: F, fx: i32, y: F, fy: i32, k: i32) -> F::Acc {
+    if F::Exp::CARRIED {
+        F::requant(F::mul(x, y), t_frac::<F>() - fx - fy + k)
+    } else {
+        F::times_pow2(F::mul(x, y), k)
+    }
+}
+
+/// Two groups of accumulators @T with one exponent each, aligned (one floor shift for the
+/// smaller group), added and normalised; an all-zero group does not count.
+#[inline(always)]
+fn add_groups<F: Num, const N: usize>(a: [F::Acc; N], ea: F::Exp, b: [F::Acc; N], eb: F::Exp) -> Block<F, N> {
+    let t = t_frac::<F>();
+    if !F::Exp::CARRIED {
+        return block(core::array::from_fn(|i| F::add(a[i], b[i])), t, 0);
+    }
+    let zero = |x: &[F::Acc; N]| x.iter().all(|v| *v == F::ACC_ZERO);
+    let (ea, eb) = (ea.get(), eb.get());
+    let (exp, sa, sb) = match (zero(&a), zero(&b)) {
+        (_, true) => (ea, 0, u32::MAX),
+        (true, false) => (eb, u32::MAX, 0),
+        _ if ea >= eb => (ea, 0, ea.saturating_sub(eb) as u32),
+        _ => (eb, eb.saturating_sub(ea) as u32, 0),
+    };
+    block(core::array::from_fn(|i| F::add(F::shr(a[i], sa), F::shr(b[i], sb))), t, exp)
+}
+
+/// Step 2: `n_mod = n_I + |n_I| (b1 e1 + b2 e2)`: `|n_I| b` @(M-1), the tangent part
+/// @T (< 3.5) with b's exponent, n_I @T with exponent 0, aligned, normalised.
+#[inline(always)]
+fn perturbed_normal<F: Num>(n: &[F; 3], fr: &Frame<F>, b: &Block<F, 2>) -> Block<F, 3> {
+    let m = m_frac::<F>();
+    let nb = b.m.map(|x| word::<F>(F::mul(fr.n_len, x), 2 * m - 1, m - 1)); // < 1.74
+    let tangent = each3(|k| F::add(prod(nb[0], m - 1, fr.e1[k], m, 0), prod(nb[1], m - 1, fr.e2[k], m, 0)));
+    add_groups(each3(|k| prod(n[k], m, F::int(1, m), m, 0)), F::Exp::ZERO, tangent, b.e)
+}
+
+/// `[f(0), f(1), f(2)]`, written out (so that every component inlines).
+#[inline(always)]
+fn each3<T>(mut f: impl FnMut(usize) -> T) -> [T; 3] {
+    [f(0), f(1), f(2)]
+}
+
+/// Wide terms normalised into a block.
+#[inline(always)]
+fn block_of<F: Num, const N: usize>(t: [Wide<F>; N]) -> Block<F, N> {
+    wide::normalise(t)
+}
+
+/// An accumulator @2M with exponent `e`, normalised into a real.
+#[inline(always)]
+fn real<F: Num>(a: F::Acc, e: F::Exp) -> Real<F> {
+    block([a], 2 * m_frac::<F>(), e.get())
+}
+
+/// A dot product of mantissas @2M (|.| < 4) as a word @(M-2).
+#[inline(always)]
+fn dot_word<F: Num>(a: &[F; 3], b: &[F; 3]) -> F {
+    let m = m_frac::<F>();
+    word::<F>(dot(a, b), 2 * m, m - 2)
+}
+
+/// Step 3 (eq. 4) values reused by the derivatives, all with n's exponent e_n counted in.
+#[derive(Clone, Copy, Debug)]
+struct Reflection<F: Num> {
+    /// v_r.
+    ray: Block<F, 3>,
+    /// n.n @(M-2) (value times 2^(2 e_n)).
+    nn: F,
+    /// v.n @(M-2) (value times 2^e_n).
+    vn: F,
+}
+
+/// Step 3 (eq. 4): `v_r = v (n.n) - 2 n (v.n)`, both dot products @(M-2), both terms of
+/// exponent 2 e_n. Raises `backfacing` when v.n >= 0.
+#[inline(always)]
+fn reflect<F: Num>(v: &[F; 3], n: &Block<F, 3>, flags: &mut Flags) -> Reflection<F> {
+    let m = m_frac::<F>();
+    let nn = dot_word(&n.m, &n.m); // [1/4, 3)
+    let vn = dot_word(v, &n.m); // (-3, 3)
+    flags.raise_if(vn >= F::ZERO, Flags::BACKFACING);
+    let terms = each3(|k| F::add(prod(v[k], m, nn, m - 2, 0), F::neg(prod(n.m[k], m, vn, m - 2, 1))));
+    Reflection { ray: block(terms, t_frac::<F>(), 2 * n.exponent()), nn, vn }
+}
+
+/// Step 4 (eq. 5, 8, 9): the aperture part `(n.n) v_x - 2 n (n.v_x)` (exponent 2 e_n +
+/// e_dv) plus, with curvature, `2 v (n.n_x) - 2 (v.n) n_x - 2 n (v.n_x)` (exponent e_n +
+/// e_dn); each part exact @T from dot products @(M-2) (|.| < 9 and < 18), the two aligned
+/// by one shift, normalised.
+#[inline(always)]
+fn derivative<F: Num, E: Effects>(
+    v: &[F; 3],
+    dv: &Block<F, 3>,
+    n: &Block<F, 3>,
+    dn: &Block<F, 3>,
+    r: &Reflection<F>,
+) -> Block<F, 3> {
+    let m = m_frac::<F>();
+    let ndv = dot_word(&n.m, &dv.m);
+    let aperture = each3(|k| F::add(prod(r.nn, m - 2, dv.m[k], m, 0), F::neg(prod(n.m[k], m, ndv, m - 2, 1))));
+    let ea = F::Exp::new(2 * n.exponent()).add(dv.e);
+    if !E::CURVATURE {
+        return block(aperture, t_frac::<F>(), ea.get());
+    }
+    let (ndn, vdn) = (dot_word(&n.m, &dn.m), dot_word(v, &dn.m));
+    let curvature = each3(|k| {
+        let t = F::add(prod(v[k], m, ndn, m - 2, 1), F::neg(prod(r.vn, m - 2, dn.m[k], m, 1)));
+        F::add(t, F::neg(prod(n.m[k], m, vdn, m - 2, 1)))
+    });
+    add_groups(aperture, ea, curvature, n.e.add(dn.e))
+}
+
+/// Step 7 (eq. 10-12): `2 v (n.w) - 2 (v.n) w - 2 n (v.w)` for a frame vector w @M: every
+/// term of exponent e_n, exact @T (|.| < 18), normalised.
+#[inline(always)]
+fn bump_derivative<F: Num>(v: &[F; 3], n: &Block<F, 3>, w: &[F; 3], r: &Reflection<F>) -> Block<F, 3> {
+    let m = m_frac::<F>();
+    let (nw, vw) = (dot_word(&n.m, w), dot_word(v, w));
+    let terms = each3(|k| {
+        let t = F::add(prod(v[k], m, nw, m - 2, 1), F::neg(prod(r.vn, m - 2, w[k], m, 1)));
+        F::add(t, F::neg(prod(n.m[k], m, vw, m - 2, 1)))
+    });
+    block(terms, t_frac::<F>(), n.exponent())
+}
+
+/// The cube rotation A applied to a block: each component an exact dot product with a row
+/// of A @M, normalised together.
+#[inline(always)]
+fn rotate<F: Num>(a: &[[F; 3]; 3], x: &Block<F, 3>) -> Block<F, 3> {
+    block(each3(|i| dot(&a[i], &x.m)), 2 * m_frac::<F>(), x.e.get())
+}
+
+/// Step 5: the face of a ray, its coordinates @M and `1/|r_m|` @(M-1) (in (1, 2]) with its
+/// exponent `-e_r`.
+#[derive(Clone, Copy, Debug)]
+struct FaceSample<F: Num> {
+    face: Face,
+    uv: [F; 2],
+    inv: F,
+    inv_e: F::Exp,
+}
+
+/// `|x|` of a word as an accumulator.
+#[inline(always)]
+fn magnitude<F: Num>(x: F) -> F::Acc {
+    let w = F::widen(x);
+    if w < F::ACC_ZERO {
+        F::neg(w)
+    } else {
+        w
+    }
+}
+
+/// `s x` for a table sign s.
+#[inline(always)]
+fn signed<F: Num>(a: F::Acc, sign: i8) -> F::Acc {
+    if sign < 0 {
+        F::neg(a)
+    } else {
+        a
+    }
+}
+
+/// Step 5 (method.md section 1): the major axis (ties z over y over x, `face_tie`), one
+/// reciprocal of `|r_m|` (in [1/2, 1] @M, normalised), `u = s_i r_i (1/|r_m|)` floored.
+#[inline(always)]
+fn select_face<F: Num>(r: &Block<F, 3>, flags: &mut Flags) -> FaceSample<F> {
+    let m = m_frac::<F>();
+    let [x, y, z] = r.m.map(magnitude::<F>);
+    let major = if z >= y && z >= x {
+        2
+    } else if y >= x {
+        1
+    } else {
+        0
+    };
+    let (largest, second) = match major {
+        2 => (z, if x > y { x } else { y }),
+        1 => (y, if x > z { x } else { z }),
+        _ => (x, if y > z { y } else { z }),
+    };
+    flags.raise_if(largest == second && largest != F::ACC_ZERO, Flags::FACE_TIE);
+    let face = Face::from_major(major, r.at(major) < F::ZERO);
+    let FaceAxes { s_axis, s_sign, t_axis, t_sign, .. } = face.axes();
+    let one = F::widen(F::int(1, m));
+    let [inv] = quotients([one], m, F::narrow(largest), m, m - 1);
+    let coord = |axis: usize, sign: i8| word::<F>(signed::<F>(F::mul(r.at(axis), inv), sign), 2 * m - 1, m);
+    FaceSample { face, uv: [coord(s_axis, s_sign), coord(t_axis, t_sign)], inv, inv_e: F::Exp::new(-r.e.get()) }
+}
+
+/// `J0 x` (eq. 6 without `1/|r_m|`): row u `s_i x_i - sgn(r_m) u x_m`, likewise v, exact
+/// @2M (|.| <= 2), normalised together.
+#[inline(always)]
+fn project<F: Num>(s: &FaceSample<F>, x: &Block<F, 3>) -> Block<F, 2> {
+    let m = m_frac::<F>();
+    let FaceAxes { major, s_axis, s_sign, t_axis, t_sign } = s.face.axes();
+    let negate = !s.face.is_negative();
+    let row = |axis: usize, sign: i8, coord: F| {
+        let along = signed::<F>(F::requant(F::widen(x.at(axis)), m), sign);
+        let across = F::mul(coord, x.at(major));
+        F::add(along, if negate { F::neg(across) } else { across })
+    };
+    block([row(s_axis, s_sign, s.uv[0]), row(t_axis, t_sign, s.uv[1])], 2 * m, x.e.get())
+}
+
+/// The bump columns' inputs: J0 (dv_r/dn) e1, J0 (dv_r/dn) e2, and |n_I| (d1, d2, d3).
+struct BumpColumns<F: Num> {
+    m_e: [Block<F, 2>; 2],
+    rough: Block<F, 3>,
+    n_len: F,
+}
+
+/// Steps 6-7: `F = [rho D | B']` with `D = (1/|r_m|) J0 dv_r`, `B'[:,0] = d1 M e1`,
+/// `B'[:,1] = d2 M e1 + d3 M e2` (times |n_I|, M = (1/|r_m|) J0 dv_r/dn): `rho/|r_m|` @(M-1)
+/// and `|n_I| d_i/|r_m|` @(M-2) formed once, one product per entry, normalised together.
+#[inline(always)]
+fn factor<F: Num>(
+    s: &FaceSample<F>,
+    d: &[Block<F, 2>; 2],
+    rho: &Real<F>,
+    bump: Option<&BumpColumns<F>>,
+) -> Block<F, 8> {
+    let m = m_frac::<F>();
+    let rho_inv = word::<F>(F::mul(rho.v(), s.inv), 2 * m - 1, m - 1); // < 2
+    let rho_e = rho.e.add(s.inv_e);
+    let mut terms = [Wide::ZERO; 8];
+    for row in 0..2 {
+        terms[row * 4] = Wide::product(rho_inv, m - 1, d[0].m[row], m, rho_e.add(d[0].e));
+        terms[row * 4 + 1] = Wide::product(rho_inv, m - 1, d[1].m[row], m, rho_e.add(d[1].e));
+    }
+    if let Some(b) = bump {
+        let g = b.rough.m.map(|x| {
+            let rn = word::<F>(F::mul(b.n_len, x), 2 * m - 1, m - 1); // < 1.74
+            word::<F>(F::mul(rn, s.inv), 2 * m - 2, m - 2) // < 3.5
+        });
+        let g_e = b.rough.e.add(s.inv_e);
+        for row in 0..2 {
+            let me = |j: usize, i: usize| Wide::product(g[i], m - 2, b.m_e[j].m[row], m, g_e.add(b.m_e[j].e));
+            terms[row * 4 + 2] = me(0, 0);
+            terms[row * 4 + 3] = wide::sum(&[me(0, 1), me(1, 2)]);
+        }
+    }
+    block_of(terms)
+}
+
+/// Steps 6-9 from F: K (normalised), its eigenvalues and r1, with the flags of step 9.
+struct Eigen<F: Num> {
+    k: Block<F, 3>,
+    lambda1_sq: Real<F>,
+    lambda2_sq: Real<F>,
+    major: [F; 2],
+}
+
+/// Steps 6-9 (eq. 3, 12-20): `K = F F^T` exact @2M (|.| <= 4), (c - a, 2b) normalised,
+/// `q` its floor root @M, `lambda1^2 = (a + c + q)/2`, det K from F's six 2x2 minors
+/// (normalised, squared, summed), `lambda2^2 = min(lambda1^2, det / lambda1^2)`.
+#[inline(always)]
+fn eigen<F: Num, E: Effects, V: Eigenvectors>(f: &Block<F, 8>, flags: &mut Flags) -> Eigen<F> {
+    let (m, t) = (m_frac::<F>(), t_frac::<F>());
+    let [u0, u1, u2, u3, v0, v1, v2, v3] = f.m;
+    let (u, v) = ([u0, u1, u2, u3], [v0, v1, v2, v3]);
+    let cols = if E::BUMP { 4 } else { 2 };
+    let entry = |x: &[F; 4], y: &[F; 4]| (0..cols).fold(F::ACC_ZERO, |acc, j| F::add(acc, F::mul(x[j], y[j])));
+    let (a, b, c) = (entry(&u, &u), entry(&u, &v), entry(&v, &v));
+    let ke = f.e.add(f.e);
+    let k = block([a, b, c], 2 * m, ke.get());
+    let at = |x: F::Acc| Wide { a: F::requant(x, t - 2 * m), e: ke };
+    // (c - a, 2b): in fixed point as ((c - a)/2, b) @2M (|.| <= 4) with one more in the
+    // exponent, floats compute it.
+    let d = F::add(c, F::neg(a));
+    let (d, b2) = if F::Exp::CARRIED { (F::times_pow2(d, -1), b) } else { (d, F::times_pow2(b, 1)) };
+    let pair = block([d, b2], 2 * m, ke.get().saturating_add(1));
+    let q = F::sqrt(dot(&pair.m, &pair.m)); // [1/2, sqrt 2) @M
+    let lambda1_sq = block_of([wide::sum(&[at(a), at(c), Wide::of(q, m, pair.e)]).scaled(-1)]);
+    // F's 2x2 minors u_i v_j - u_j v_i, exact @2M.
+    let minor = |i: usize, j: usize| F::add(F::mul(u[i], v[j]), F::neg(F::mul(u[j], v[i])));
+    let det = if E::BUMP {
+        let mn: Block<F, 6> =
+            block([minor(0, 1), minor(0, 2), minor(0, 3), minor(1, 2), minor(1, 3), minor(2, 3)], 2 * m, 2 * f.e.get());
+        real(dot(&mn.m, &mn.m), mn.e.add(mn.e))
+    } else {
+        let mn: Real<F> = block([minor(0, 1)], 2 * m, 2 * f.e.get());
+        real(F::mul(mn.v(), mn.v()), mn.e.add(mn.e))
+    };
+    let lambda2_sq = if lambda1_sq.is_zero() {
+        Real::ZERO
+    } else {
+        // det / lambda1^2 for mantissas in [1/2, 1): in (1/2, 2) @M.
+        let [ratio] = quotients([F::widen(det.v())], m, lambda1_sq.v(), m, m);
+        let ratio = Block { m: [ratio], e: det.e.plus(-lambda1_sq.e.get()) }.normalised();
+        let ratio = if ratio.v() < F::ZERO { Real::ZERO } else { ratio };
+        if wide::cmp(&ratio.wide(0), &lambda1_sq.wide(0)) == Ordering::Greater {
+            lambda1_sq
+        } else {
+            ratio
+        }
+    };
+    let [d, b2] = pair.m;
+    let major = if pair.is_zero() {
+        flags.insert(Flags::ISOTROPIC);
+        [F::ZERO, F::int(1, m)]
+    } else {
+        V::major(d, b2, q)
+    };
+    Eigen { k, lambda1_sq, lambda2_sq, major }
+}
+
+impl<const T: usize> Eigenvectors for Table<T> {
+    /// The entry j = the number of split angles g_k with `|2b| cos 2g_k > |c - a| sin 2g_k`
+    /// (exact products @2M, binary search), `r1 = (sin, cos)` or `(cos, -sin)` of entry j
+    /// with the sign of alpha.
+    #[inline(always)]
+    fn major<F: Num>(d: F, b2: F, _q: F) -> [F; 2] {
+        let m = m_frac::<F>();
+        let consts = TableConstants::<T>::VALUES;
+        let (ad, ab) = (magnitude(d), magnitude(b2));
+        let (ad, ab) = (F::narrow(ad), F::narrow(ab));
+        let passes = |k: usize| {
+            let cos = F::constant(consts.split_cos.get(k).copied().unwrap_or(0), m);
+            let sin = F::constant(consts.split_sin.get(k).copied().unwrap_or(0), m);
+            F::mul(ab, cos) > F::mul(ad, sin)
+        };
+        let (mut lo, mut hi) = (0, T - 1);
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            if passes(mid) {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        let j = lo.min(T - 1);
+        let (sin, cos) = (F::constant(consts.sin[j], m), F::constant(consts.cos[j], m));
+        let neg = |x: F| F::narrow(F::neg(F::widen(x)));
+        let d_nonneg = d >= F::ZERO;
+        let negative = (b2 < F::ZERO) == d_nonneg;
+        let sin_a = if negative && b2 != F::ZERO { neg(sin) } else { sin };
+        if d_nonneg {
+            [sin_a, cos]
+        } else {
+            [cos, neg(sin_a)]
+        }
+    }
+}
+
+impl Eigenvectors for Exact {
+    /// `r1 = unit(2b, d + q)` if `d = c - a >= 0`, else `unit(q - d, 2b)`.
+    #[inline(always)]
+    fn major<F: Num>(d: F, b2: F, q: F) -> [F; 2] {
+        let m = m_frac::<F>();
+        let (d, b2, q) = (F::widen(d), F::widen(b2), F::widen(q));
+        let v = if d >= F::ACC_ZERO { [b2, F::add(d, q)] } else { [F::add(q, F::neg(d)), b2] };
+        unit2(v, m)
+    }
+}
+
+/// Step 10: N (smallest power of two p <= max_aniso with p max(L2, 1) >= max(L1, 1)), lod
+/// (`log2 max(L2, L1/max_aniso)`, 0 under one texel, clamped to log2 face size), the step
+/// `(lambda1/N) r1` @P; `L = lambda face_size / 2`.
+#[inline(always)]
+fn assemble<F: Num>(axes: &[Real<F>; 2], major: &[F; 2], fs: u32, aniso: u32, flags: &mut Flags) -> (u32, F, [F; 2]) {
+    let (m, p) = (m_frac::<F>(), p_frac::<F>());
+    let texels = |r: &Real<F>| Wide::of(r.v(), m, r.e).scaled(fs as i32 - 1);
+    let (l1, l2) = (texels(&axes[0]), texels(&axes[1]));
+    let one = Wide::of(F::int(1, m), m, F::Exp::ZERO);
+    let at_least_one = |l: Wide<F>| if wide::cmp(&l, &one) == Ordering::Less { one } else { l };
+    let (c1, c2) = (at_least_one(l1), at_least_one(l2));
+    let k0 = c1.lead().saturating_sub(c2.lead()).max(0);
+    let k = if wide::cmp(&c2.scaled(k0), &c1) != Ordering::Less { k0 } else { k0.saturating_add(1) };
+    let k = if k > aniso as i32 {
+        flags.insert(Flags::ANISO_CLAMPED);
+        aniso
+    } else {
+        k as u32
+    };
+    let scaled_major = l1.scaled(-(aniso as i32));
+    let arg = if wide::cmp(&l2, &scaled_major) == Ordering::Less { scaled_major } else { l2 };
+    let lod = if wide::cmp(&arg, &one) != Ordering::Greater {
+        F::ZERO
+    } else {
+        let arg = block_of([arg]);
+        // arg = m 2^(e - M), m in [1/2, 1): log2 arg = e + log2 m (floats: e = 0).
+        let e = arg.exponent();
+        if e > fs as i32 + 1 {
+            flags.insert(Flags::LOD_CLAMPED);
+            F::int(fs as i32, p)
+        } else {
+            let lod =
+                F::narrow(F::add(F::widen(F::int(e, p)), F::widen(F::log2_mantissa(arg.v(), lod_bits::<F>(), p))));
+            if lod > F::int(fs as i32, p) {
+                flags.insert(Flags::LOD_CLAMPED);
+                F::int(fs as i32, p)
+            } else {
+                lod
+            }
+        }
+    };
+    let step = major.map(|r| plain(Wide::product(axes[0].v(), m, r, m, axes[0].e).scaled(-(k as i32)), p, flags));
+    (k, lod, step)
+}
+
+/// A term as a word @`p` (|x| < 32), floor; beyond, the largest word of its sign and
+/// `saturated`.
+#[inline(always)]
+fn plain<F: Num>(t: Wide<F>, p: i32, flags: &mut Flags) -> F {
+    if !F::Exp::CARRIED {
+        return F::narrow(t.a);
+    }
+    if t.is_zero() {
+        return F::ZERO;
+    }
+    if t.lead() >= 5 {
+        flags.insert(Flags::SATURATED);
+        return F::saturated(t.a < F::ACC_ZERO);
+    }
+    F::narrow(F::times_pow2(t.a, t.e.get() + p - t_frac::<F>()))
+}
+
+/// The defined output of a degenerate fragment (method.md 2b): face +z, uv (0,0), K 0,
+/// axes (0,0), r1 (0,1), N 1, lod log2(face_size); only `degenerate` and `saturated`.
+pub fn degenerate<F: Num>(face_size_log2: u32, flags: Flags) -> Footprint<F> {
+    let flags = Flags(flags.0 & Flags::SATURATED.0) | Flags::DEGENERATE;
+    Footprint {
+        face: Face::PosZ,
+        uv: [F::ZERO; 2],
+        k: Block::ZERO,
+        axes: Block::ZERO,
+        major: [F::ZERO, F::int(1, m_frac::<F>())],
+        probes: 1,
+        probes_log2: 0,
+        lod: F::int(face_size_log2.min(30) as i32, p_frac::<F>()),
+        step: [F::ZERO; 2],
+        flags,
+    }
+}
+
+/// Whether every value the effect set reads is finite (always, in fixed point).
+#[inline(always)]
+fn inputs_finite<F: Num, E: Effects>(f: &Fragment<F>) -> bool {
+    let finite = |xs: &[F]| xs.iter().fold(true, |ok, x| ok & x.is_finite());
+    let mut ok =
+        finite(&f.v.m) & finite(&f.dv_dx.m) & finite(&f.dv_dy.m) & finite(&f.n.m) & f.pixel_radius.v().is_finite();
+    if E::CURVATURE {
+        ok &= finite(&f.dn_dx.m) & finite(&f.dn_dy.m);
+    }
+    if E::BUMP {
+        ok &= finite(&f.h.m) & finite(&f.b.m) & finite(&f.rough.m);
+    }
+    if E::ROTATION {
+        ok &= finite(f.rotation.as_flattened());
+    }
+    ok
+}
+
+/// A block with its exponent made relative to `base` (the group's base vector).
+#[inline(always)]
+fn relative<F: Num, const N: usize>(x: &Block<F, N>, base: F::Exp) -> Block<F, N> {
+    Block { m: x.m, e: F::Exp::new(x.e.get().saturating_sub(base.get())) }
+}
+
+/// The footprint of one fragment in the mixed pipeline with effect set `E` and eigenvector
+/// mode `V`. A non-finite float input gives the degenerate output with `saturated`; a float
+/// run that overflows has its non-finite outputs saturated and flagged.
+pub fn footprint<F: Num, E: Effects, V: Eigenvectors>(frag: &Fragment<F>) -> Footprint<F> {
+    let mut flags = Flags::NONE;
+    let (fs, aniso) = (frag.face_size_log2.min(30), frag.max_aniso_log2.min(16));
+    if !inputs_finite::<F, E>(frag) {
+        return degenerate(fs, Flags::SATURATED);
+    }
+    // Each group's base vector's exponent drops out (the method is homogeneous in each
+    // group); the derivatives keep theirs relative to it.
+    let (v, n_i) = (frag.v, frag.n);
+    if n_i.is_zero() {
+        return degenerate(fs, flags);
+    }
+    let (dv_dx, dv_dy) = (relative(&frag.dv_dx, v.e), relative(&frag.dv_dy, v.e));
+    let (dn_dx, dn_dy) = if E::CURVATURE {
+        (relative(&frag.dn_dx, n_i.e), relative(&frag.dn_dy, n_i.e))
+    } else {
+        (Block::ZERO, Block::ZERO)
+    };
+    let (v, n_i) = (v.m, n_i.m);
+    let fr = if E::BUMP { Some(frame(&n_i, &frag.h.m, &mut flags)) } else { None };
+    let n = match &fr {
+        Some(fr) => perturbed_normal(&n_i, fr, &frag.b),
+        None => Block { m: n_i, e: F::Exp::ZERO },
+    };
+    let r = reflect(&v, &n, &mut flags);
+    if r.ray.is_zero() {
+        return degenerate(fs, flags);
+    }
+    let mut ray = r.ray;
+    let mut dr = [derivative::<F, E>(&v, &dv_dx, &n, &dn_dx, &r), derivative::<F, E>(&v, &dv_dy, &n, &dn_dy, &r)];
+    let mut bump = fr.as_ref().map(|fr| [bump_derivative(&v, &n, &fr.e1, &r), bump_derivative(&v, &n, &fr.e2, &r)]);
+    if E::ROTATION {
+        let a = &frag.rotation;
+        ray = rotate(a, &ray);
+        dr = dr.map(|x| rotate(a, &x));
+        bump = bump.map(|b| b.map(|x| rotate(a, &x)));
+    }
+    let sample = select_face(&ray, &mut flags);
+    let d = dr.map(|x| project(&sample, &x));
+    let columns = match (bump, fr) {
+        (Some(b), Some(fr)) => {
+            Some(BumpColumns { m_e: b.map(|x| project(&sample, &x)), rough: frag.rough, n_len: fr.n_len })
+        }
+        _ => None,
+    };
+    let f = factor(&sample, &d, &frag.pixel_radius, columns.as_ref());
+    let eig = eigen::<F, E, V>(&f, &mut flags);
+    let axes = [wide::sqrt(eig.lambda1_sq.wide(0)), wide::sqrt(eig.lambda2_sq.wide(0))];
+    let (k, lod, step) = assemble(&axes, &eig.major, fs, aniso, &mut flags);
+    let mut fp = Footprint {
+        face: sample.face,
+        uv: sample.uv,
+        k: eig.k,
+        axes: block_of([axes[0].wide(0), axes[1].wide(0)]),
+        major: eig.major,
+        probes: 1 << k,
+        probes_log2: k,
+        lod,
+        step,
+        flags,
+    };
+    if !F::Exp::CARRIED {
+        saturate_overflow(&mut fp);
+    }
+    fp
+}
+
+/// Floats: an overflow shows as an infinite or NaN output; each becomes the largest finite
+/// value of its sign (NaN: 0) with `saturated`, a non-finite r1 the isotropic (0, 1).
+#[inline(always)]
+fn saturate_overflow<F: Num>(fp: &mut Footprint<F>) {
+    let values = fp.uv.iter().chain(&fp.k.m).chain(&fp.axes.m).chain(&fp.step).chain(core::iter::once(&fp.lod));
+    if values.chain(&fp.major).fold(true, |ok, x| ok & x.is_finite()) {
+        return;
+    }
+    fp.flags.insert(Flags::SATURATED);
+    let fix = |x: &mut F| {
+        if !x.is_finite() {
+            *x = match (*x).partial_cmp(&F::ZERO) {
+                None => F::ZERO,
+                Some(order) => F::saturated(order.is_lt()),
+            };
+        }
+    };
+    fp.uv.iter_mut().chain(&mut fp.k.m).chain(&mut fp.axes.m).chain(&mut fp.step).for_each(fix);
+    fix(&mut fp.lod);
+    if !(fp.major[0].is_finite() && fp.major[1].is_finite()) {
+        fp.major = [F::ZERO, F::int(1, m_frac::<F>())];
+    }
+}
