@@ -2,11 +2,9 @@
 //! within `footprint_sim::bounds::mixed_bounds`, on the strategies and hard cases the
 //! current pipeline is held to.
 
-use crate::reference_agreement::marginal;
+use crate::reference_agreement::within_bounds;
 use crate::support::{self, assert_well_formed, effect_sets, fragments};
-use footprint_core::Flags;
 use footprint_sim::bounds::mixed_bounds;
-use footprint_sim::compare::compare;
 use footprint_sim::formats::{self, TableMode};
 use footprint_sim::fragment::FragmentF64;
 use footprint_sim::mixed::{self, MixedFormat};
@@ -33,39 +31,19 @@ fn core(f: &FragmentF64, format: MixedFormat) -> footprint_sim::fragment::Footpr
     mixed::evaluate(f, formats::effects_of(f), format, TableMode::Exact)
 }
 
-/// One fragment within `format`'s bounds of the reference (outputs well formed; flags
-/// equal but where the reference is marginal; nothing measured where faces differ, the
-/// format saturated or the footprint vanishes: under a thousandth of a texel, where only
-/// rounding is left, as for the paraboloid seen from its focus).
+/// One fragment well formed and within `format`'s bounds of the reference
+/// ([`within_bounds`]), except where the footprint vanishes: under a thousandth of a texel
+/// only rounding is left (the paraboloid seen from its focus).
 fn check(f: &FragmentF64, format: MixedFormat) -> Result<(), TestCaseError> {
     let r = reference::footprint(f);
     let fp = core(f, format);
     assert_well_formed(&fp, f, format, format.name());
     let Some(b) = mixed_bounds(format) else { return Ok(()) };
-    let e = compare(&fp, &r);
     let texel = 2.0 / f.face_size as f64;
-    if e.face_mismatch || fp.flags & Flags::SATURATED.0 != 0 || r.axes[0] < 1e-3 * texel {
+    if r.axes[0] < 1e-3 * texel {
         return Ok(());
     }
-    let differ = Flags(fp.flags ^ r.flags);
-    prop_assert!(
-        Flags::ALL
-            .iter()
-            .all(|(flag, _)| !differ.contains(*flag) || marginal(*flag, f, &r, &fp, &b, format.resolution())),
-        "flags {:?} vs reference {:?}",
-        Flags(fp.flags).names().collect::<Vec<_>>(),
-        Flags(r.flags).names().collect::<Vec<_>>()
-    );
-    prop_assert!(e.k_rel <= b.k_rel, "K rel {} > {}", e.k_rel, b.k_rel);
-    prop_assert!(e.axes_rel <= b.axes_rel, "axes rel {} > {}", e.axes_rel, b.axes_rel);
-    prop_assert!(e.uv_abs <= b.uv_abs, "uv {} > {}", e.uv_abs, b.uv_abs);
-    prop_assert!(e.lod_abs <= b.lod_abs, "lod {} > {}", e.lod_abs, b.lod_abs);
-    if let Some(angle) = e.angle_deg {
-        prop_assert!(angle <= b.angle_deg, "angle {} > {}", angle, b.angle_deg);
-    }
-    let unit = (fp.major[0].hypot(fp.major[1]) - 1.0).abs();
-    prop_assert!(unit <= b.unit_abs, "|r1| - 1 = {}", unit);
-    Ok(())
+    within_bounds(f, &r, &fp, &b, format.resolution())
 }
 
 fn agrees_with_reference(format: MixedFormat) {

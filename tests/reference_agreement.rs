@@ -41,6 +41,39 @@ pub(crate) fn marginal(
     }
 }
 
+/// The core's footprint `fp` of `f` within bounds `b` of the reference's `r`: flags equal
+/// but where the reference is marginal, every measure within its bound; nothing is measured
+/// where the faces differ or the format saturated.
+pub(crate) fn within_bounds(
+    f: &FragmentF64,
+    r: &FootprintF64,
+    fp: &FootprintF64,
+    b: &Bounds,
+    resolution: f64,
+) -> Result<(), TestCaseError> {
+    let e = compare(fp, r);
+    if e.face_mismatch || fp.flags & Flags::SATURATED.0 != 0 {
+        return Ok(());
+    }
+    let differ = Flags(fp.flags ^ r.flags);
+    prop_assert!(
+        Flags::ALL.iter().all(|(flag, _)| !differ.contains(*flag) || marginal(*flag, f, r, fp, b, resolution)),
+        "flags {:?} vs reference {:?}",
+        Flags(fp.flags).names().collect::<Vec<_>>(),
+        Flags(r.flags).names().collect::<Vec<_>>()
+    );
+    prop_assert!(e.k_rel <= b.k_rel, "K rel {} > {}", e.k_rel, b.k_rel);
+    prop_assert!(e.axes_rel <= b.axes_rel, "axes rel {} > {}", e.axes_rel, b.axes_rel);
+    prop_assert!(e.uv_abs <= b.uv_abs, "uv {} > {}", e.uv_abs, b.uv_abs);
+    prop_assert!(e.lod_abs <= b.lod_abs, "lod {} > {}", e.lod_abs, b.lod_abs);
+    if let Some(angle) = e.angle_deg {
+        prop_assert!(angle <= b.angle_deg, "angle {} > {}", angle, b.angle_deg);
+    }
+    let unit = (fp.major[0].hypot(fp.major[1]) - 1.0).abs();
+    prop_assert!(unit <= b.unit_abs, "|r1| - 1 = {}", unit);
+    Ok(())
+}
+
 fn agrees_with_reference(format: Format) {
     let config = support::config(400);
     proptest!(config, |(f in effect_sets().prop_flat_map(fragments))| {
@@ -48,24 +81,7 @@ fn agrees_with_reference(format: Format) {
         let fp = support::core(&f, format);
         assert_well_formed(&fp, &f, format, format.name());
         let Some(b) = bounds(format) else { return Ok(()) };
-        let e = compare(&fp, &r);
-        if e.face_mismatch || fp.flags & Flags::SATURATED.0 != 0 {
-            return Ok(());
-        }
-        let differ = Flags(fp.flags ^ r.flags);
-        prop_assert!(
-            Flags::ALL.iter().all(|(flag, _)| !differ.contains(*flag) || marginal(*flag, &f, &r, &fp, &b, format.resolution())),
-            "flags {:?} vs reference {:?}", Flags(fp.flags).names().collect::<Vec<_>>(), Flags(r.flags).names().collect::<Vec<_>>()
-        );
-        prop_assert!(e.k_rel <= b.k_rel, "K rel {} > {}", e.k_rel, b.k_rel);
-        prop_assert!(e.axes_rel <= b.axes_rel, "axes rel {} > {}", e.axes_rel, b.axes_rel);
-        prop_assert!(e.uv_abs <= b.uv_abs, "uv {} > {}", e.uv_abs, b.uv_abs);
-        prop_assert!(e.lod_abs <= b.lod_abs, "lod {} > {}", e.lod_abs, b.lod_abs);
-        if let Some(angle) = e.angle_deg {
-            prop_assert!(angle <= b.angle_deg, "angle {} > {}", angle, b.angle_deg);
-        }
-        let unit = (fp.major[0].hypot(fp.major[1]) - 1.0).abs();
-        prop_assert!(unit <= b.unit_abs, "|r1| - 1 = {}", unit);
+        within_bounds(&f, &r, &fp, &b, format.resolution())?;
     });
 }
 
