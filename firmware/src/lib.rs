@@ -30,6 +30,7 @@ pub mod intmath_costs;
 use core::hint::black_box;
 use fixed::types::{I16F16, I32F32, I4F12, I8F24};
 use footprint_core::math::Block;
+use footprint_core::mixed;
 use footprint_core::{Footprint, Fragment, Scalar, Table, With};
 
 /// Fragments per batch.
@@ -215,6 +216,30 @@ pub fn raw_fragment(index: usize) -> RawFragment {
 }
 
 impl RawFragment {
+    /// The fragment in mixed format `F`: each mantissa rounded to nearest at the mantissa
+    /// point, each block normalised ([`mixed::Block::new`]).
+    pub fn to_mixed<F: mixed::Num>(&self) -> mixed::Fragment<F> {
+        let m = mixed::wide::m_frac::<F>();
+        fn block<F: mixed::Num, const K: usize>(b: &RawBlock<K>, m: i32) -> mixed::Block<F, K> {
+            mixed::Block::new(b.q62.map(|x| F::constant(x, m)), b.exp)
+        }
+        mixed::Fragment {
+            v: block(&self.v, m),
+            dv_dx: block(&self.dv_dx, m),
+            dv_dy: block(&self.dv_dy, m),
+            n: block(&self.n, m),
+            dn_dx: block(&self.dn_dx, m),
+            dn_dy: block(&self.dn_dy, m),
+            h: block(&self.h, m),
+            b: block(&self.b, m),
+            rough: block(&self.rough, m),
+            rotation: self.rotation.map(|row| row.map(|x| F::constant(x, m))),
+            face_size_log2: self.face_size_log2,
+            max_aniso_log2: self.max_aniso_log2,
+            pixel_radius: block(&self.pixel_radius, m),
+        }
+    }
+
     /// The fragment in format `S`.
     pub fn to<S: Scalar>(&self) -> Fragment<S> {
         Fragment {
@@ -398,7 +423,7 @@ fn emit(out: &mut dyn FnMut(&str), args: fmt::Arguments<'_>) {
 /// of the caller (the next fragment, the digest) is scheduled into it. The stack is painted
 /// before the window and scanned after it, outside the count.
 #[inline(never)]
-fn measured<P: Pipeline, C: Counter>(c: &mut C, f: &Fragment<P::S>) -> (Footprint<P::S>, Option<u32>, Option<u32>) {
+fn measured<P: Pipeline, C: Counter>(c: &mut C, f: &P::Input) -> (P::Output, Option<u32>, Option<u32>) {
     c.paint();
     c.arm();
     let t0 = c.read();
@@ -454,12 +479,20 @@ fn sort(a: &mut [u32; N]) {
 /// its own that is never inlined (so that it has a symbol of its own, whose code and callees
 /// `firmware/run` sizes, and so that every fragment's window holds one call).
 pub trait Pipeline {
-    /// The format.
-    type S: Format;
+    /// The fragment it takes.
+    type Input;
+    /// The footprint it gives.
+    type Output;
+    /// Label of the format in `result`, `cost` and `stack` lines.
+    const FORMAT: &'static str;
     /// Label of the effect set (and eigenvector mode) in `result`, `cost` and `stack` lines.
     const EFFECTS: &'static str;
-    /// `footprint_core::footprint` of this pipeline.
-    fn footprint(f: &Fragment<Self::S>) -> Footprint<Self::S>;
+    /// A fragment of the batch in the pipeline's format.
+    fn input(raw: &RawFragment) -> Self::Input;
+    /// `footprint_core::footprint` (or `footprint_core::mixed::footprint`) of this pipeline.
+    fn footprint(f: &Self::Input) -> Self::Output;
+    /// The digest of a result.
+    fn digest(fp: &Self::Output) -> u64;
 }
 
 /// Label of the aperture-only effect set.
@@ -481,34 +514,72 @@ macro_rules! pipeline {
         pub struct $name;
 
         impl Pipeline for $name {
-            type S = $t;
+            type Input = Fragment<$t>;
+            type Output = Footprint<$t>;
+            const FORMAT: &'static str = <$t as Format>::LABEL;
             const EFFECTS: &'static str = $label;
+            fn input(raw: &RawFragment) -> Fragment<$t> {
+                raw.to::<$t>()
+            }
             #[inline(never)]
             fn footprint(f: &Fragment<$t>) -> Footprint<$t> {
                 footprint_core::footprint::<$t, $effects, $eig>(f)
+            }
+            fn digest(fp: &Footprint<$t>) -> u64 {
+                digest(fp)
+            }
+        }
+    };
+}
+
+macro_rules! mixed_pipeline {
+    ($name:ident, $t:ty, $effects:ty, $eig:ty, $label:expr, $doc:expr) => {
+        #[doc = $doc]
+        #[derive(Clone, Copy, Debug)]
+        pub struct $name;
+
+        impl Pipeline for $name {
+            type Input = mixed::Fragment<$t>;
+            type Output = mixed::Footprint<$t>;
+            const FORMAT: &'static str = <$t as MixedFormat>::LABEL;
+            const EFFECTS: &'static str = $label;
+            fn input(raw: &RawFragment) -> mixed::Fragment<$t> {
+                raw.to_mixed::<$t>()
+            }
+            #[inline(never)]
+            fn footprint(f: &mixed::Fragment<$t>) -> mixed::Footprint<$t> {
+                footprint_core::mixed::footprint::<$t, $effects, $eig>(f)
+            }
+            fn digest(fp: &mixed::Footprint<$t>) -> u64 {
+                mixed_digest(fp)
             }
         }
     };
 }
 
 macro_rules! pipelines {
-    ($($format:ident: $t:ty;)*) => {$(
-        #[doc = concat!("The measured pipelines in `", stringify!($t), "`.")]
+    ($pipeline:ident: $($format:ident: $t:ty;)*) => {$(
+        #[doc = concat!("The measured pipelines in `", stringify!($format), "`.")]
         pub mod $format {
             use super::super::*;
             use footprint_core::{effects, eigen::Exact};
-            pipeline!(Aperture, $t, effects::Aperture, Eig, APERTURE, "Aperture only, table 10.");
-            pipeline!(Curvature, $t, effects::Curved, Eig, CURVATURE, "Aperture and curvature, table 10.");
-            pipeline!(CurvatureBump, $t, CurvedBump, Eig, CURVED_BUMP, "Curvature and bump, table 10.");
-            pipeline!(All, $t, effects::Full, Eig, FULL, "Every effect, table 10.");
-            pipeline!(AllExact, $t, effects::Full, Exact, FULL_EXACT, "Every effect, exact eigenvectors.");
+            $pipeline!(Aperture, $t, effects::Aperture, Eig, APERTURE, "Aperture only, table 10.");
+            $pipeline!(Curvature, $t, effects::Curved, Eig, CURVATURE, "Aperture and curvature, table 10.");
+            $pipeline!(CurvatureBump, $t, CurvedBump, Eig, CURVED_BUMP, "Curvature and bump, table 10.");
+            $pipeline!(All, $t, effects::Full, Eig, FULL, "Every effect, table 10.");
+            $pipeline!(AllExact, $t, effects::Full, Exact, FULL_EXACT, "Every effect, exact eigenvectors.");
         }
     )*};
 }
 
 /// Every measured pipeline: a module per format, a type per effect set.
 pub mod pipelines {
-    pipelines! {
+    pipelines! { mixed_pipeline:
+        fx32: i32;
+        fx16: i16;
+        mixed_f32: f32;
+    }
+    pipelines! { pipeline:
         i16f16: fixed::types::I16F16;
         i4f12: fixed::types::I4F12;
         i8f24: fixed::types::I8F24;
@@ -522,6 +593,54 @@ pub mod pipelines {
 pub trait Visit {
     /// Visits pipeline `P`; returns whether all went well.
     fn visit<P: Pipeline>(&mut self) -> bool;
+}
+
+/// A format of the mixed pipeline the batch runs in (decision 39).
+pub trait MixedFormat: mixed::Num {
+    /// Label in `result` and `cost` lines.
+    const LABEL: &'static str;
+    /// The raw bits (fixed: the word sign-extended; floats: `to_bits`).
+    fn raw(self) -> u64;
+}
+
+impl MixedFormat for i32 {
+    const LABEL: &'static str = "fx32";
+    fn raw(self) -> u64 {
+        self as i64 as u64
+    }
+}
+
+impl MixedFormat for i16 {
+    const LABEL: &'static str = "fx16";
+    fn raw(self) -> u64 {
+        self as i64 as u64
+    }
+}
+
+impl MixedFormat for f32 {
+    const LABEL: &'static str = "mixed-f32";
+    fn raw(self) -> u64 {
+        self.to_bits() as u64
+    }
+}
+
+/// The digest of every output field of a mixed-pipeline footprint (its probe iterator is
+/// not yet part of the mixed pipeline).
+pub fn mixed_digest<F: MixedFormat>(fp: &mixed::Footprint<F>) -> u64 {
+    let mut d = Digest(0x666f_6f74_7072_696e);
+    d.word(fp.face.code() as u64);
+    fp.uv.iter().for_each(|x| d.word(x.raw()));
+    fp.k.m.iter().for_each(|x| d.word(x.raw()));
+    d.int(fp.k.exponent() as i64);
+    fp.axes.m.iter().for_each(|x| d.word(x.raw()));
+    d.int(fp.axes.exponent() as i64);
+    fp.major.iter().for_each(|x| d.word(x.raw()));
+    d.word(fp.probes as u64);
+    d.word(fp.probes_log2 as u64);
+    d.word(fp.lod.raw());
+    fp.step.iter().for_each(|x| d.word(x.raw()));
+    d.word(fp.flags.0 as u64);
+    d.0
 }
 
 /// Which formats an image runs (all, unless a build limits them).
@@ -541,12 +660,15 @@ pub fn each_pipeline(v: &mut impl Visit, formats: Formats) -> bool {
     use pipelines::*;
     macro_rules! every_format {
         ($set:ident) => {{
-            let mut ok = v.visit::<i16f16::$set>();
+            let mut ok = v.visit::<fx32::$set>();
+            ok &= v.visit::<fx16::$set>();
+            ok &= v.visit::<i16f16::$set>();
             ok &= v.visit::<i4f12::$set>();
             ok &= v.visit::<i8f24::$set>();
             ok &= v.visit::<i32f32::$set>();
             if formats.f32 {
                 ok &= v.visit::<float32::$set>();
+                ok &= v.visit::<mixed_f32::$set>();
             }
             if formats.f64 {
                 ok &= v.visit::<float64::$set>();
@@ -567,12 +689,12 @@ pub fn each_pipeline(v: &mut impl Visit, formats: Formats) -> bool {
 /// ... overflow` if a fragment reached the bottom of the painted window (for the run script
 /// to fail on; the results stay comparable). Returns whether every count was valid.
 pub fn batch<P: Pipeline, C: Counter>(c: &mut C, target: &str, empty: u32, out: &mut dyn FnMut(&str)) -> bool {
-    let (format, effects) = (<P::S as Format>::LABEL, P::EFFECTS);
+    let (format, effects) = (P::FORMAT, P::EFFECTS);
     let mut costs = [0u32; N];
     let mut valid = true;
     let mut stack = Some(0u32);
     for (i, cost) in costs.iter_mut().enumerate() {
-        let f = raw_fragment(i).to::<P::S>();
+        let f = P::input(&raw_fragment(i));
         let (fp, insns, used) = measured::<P, C>(c, &f);
         match insns {
             Some(n) => *cost = n.saturating_sub(empty),
@@ -582,7 +704,7 @@ pub fn batch<P: Pipeline, C: Counter>(c: &mut C, target: &str, empty: u32, out: 
             (Some(a), Some(b)) => Some(a.max(b)),
             _ => None,
         };
-        emit(out, format_args!("result {} {} {} {:016x}", format, effects, i, digest(&fp)));
+        emit(out, format_args!("result {} {} {} {:016x}", format, effects, i, P::digest(&fp)));
     }
     if C::COUNTS {
         sort(&mut costs);

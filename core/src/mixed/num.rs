@@ -254,7 +254,8 @@ impl_fixed!(i64, i128, u128, "fx64", divisor: i128, |d| (d != 0).then_some(d as 
 
 macro_rules! impl_float {
     ($t:ty, $raw:ty, $name:expr, |$x:ident| $get:expr, |$v:ident| $make:expr,
-     sqrt: $sqrt:expr, div: $div:expr, log2: $log2:expr, pow2: $pow2:path, ilogb: $ilogb:path) => {
+     sqrt: $sqrt:expr, div: $div:expr, log2: $log2:expr, pow2: $pow2:path, ilogb: $ilogb:path,
+     q62: $q62:path) => {
         impl Num for $t {
             type Acc = $raw;
             type Exp = Implicit;
@@ -337,7 +338,7 @@ macro_rules! impl_float {
             }
             #[inline(always)]
             fn constant(bits: i64, _: i32) -> Self {
-                let $v = (bits as f64 * (1.0 / 4_611_686_018_427_387_904.0)) as $raw;
+                let $v: $raw = $q62(bits);
                 $make
             }
             #[inline(always)]
@@ -365,6 +366,20 @@ macro_rules! impl_float {
     };
 }
 
+/// A Q62 constant as f64.
+#[inline(always)]
+fn q62_f64(bits: i64) -> f64 {
+    bits as f64 * (1.0 / 4_611_686_018_427_387_904.0)
+}
+
+/// A Q62 constant as f32, through Q30 (an i32 converts to f32 in one instruction on
+/// FPU-equipped MCUs, where an i64 or f64 conversion is a software routine).
+#[inline(always)]
+fn q62_f32(bits: i64) -> f32 {
+    let q30 = ((bits >> 31) + 1) >> 1;
+    q30 as i32 as f32 * (1.0 / 1_073_741_824.0)
+}
+
 /// `x * 2^k` for a small `k` (the pipeline's factors of 2, 1/2 and its exponent-free
 /// constants): one multiply by a power of two built from its bits (folds for a constant k).
 #[inline(always)]
@@ -377,12 +392,12 @@ fn pow2_f64(x: f64, k: i32) -> f64 {
 }
 
 impl_float!(f64, f64, "f64", |x| x, |v| v, sqrt: libm::sqrt, div: |a: f64, b: f64| a / b,
-    log2: libm::log2, pow2: pow2_f64, ilogb: libm::ilogb);
+    log2: libm::log2, pow2: pow2_f64, ilogb: libm::ilogb, q62: q62_f64);
 impl_float!(f32, f32, "f32", |x| x, |v| v, sqrt: libm::sqrtf, div: |a: f32, b: f32| a / b,
-    log2: libm::log2f, pow2: pow2_f32, ilogb: libm::ilogbf);
+    log2: libm::log2f, pow2: pow2_f32, ilogb: libm::ilogbf, q62: q62_f32);
 impl_float!(F32Fast, f32, "f32fast", |x| x.0, |v| F32Fast(v), sqrt: micromath::F32Ext::sqrt,
     div: |a: f32, b: f32| a * micromath::F32Ext::inv(b), log2: micromath::F32Ext::log2, pow2: pow2_f32,
-    ilogb: libm::ilogbf);
+    ilogb: libm::ilogbf, q62: q62_f32);
 
 #[cfg(test)]
 mod tests {

@@ -5,7 +5,7 @@
 //! type whose `Pipeline::footprint` entry `firmware/run` sizes in the images.
 
 use footprint_core::{Aperture, Effects, Full, Scalar};
-use footprint_firmware::{each_pipeline, raw_fragment, Eig, Format, Formats, NoCounter, Pipeline, Visit, N};
+use footprint_firmware::{each_pipeline, raw_fragment, Eig, Formats, NoCounter, Pipeline, Visit, N};
 use std::io::Write;
 
 /// Prints each pipeline's labels and type name.
@@ -13,7 +13,7 @@ struct List;
 
 impl Visit for List {
     fn visit<P: Pipeline>(&mut self) -> bool {
-        println!("pipeline {} {} {}", <P::S as Format>::LABEL, P::EFFECTS, std::any::type_name::<P>());
+        println!("pipeline {} {} {}", P::FORMAT, P::EFFECTS, std::any::type_name::<P>());
         true
     }
 }
