@@ -89,12 +89,22 @@ fn run_one<S: HostScalar, V: Eigenvectors>(f: &FragmentF64, e: EffectSet) -> Foo
 
 /// The accuracy of `format` and `mode` on `frags` (each with its effect set).
 pub fn accuracy(frags: &[(FragmentF64, EffectSet)], format: Format, mode: TableMode) -> Accuracy {
+    accuracy_of(frags, |f, e| crate::with_format!(format, S => crate::with_table!(mode, V => run_one::<S, V>(f, e))))
+}
+
+/// [`accuracy`] of the mixed pipeline (decision 39) in `format` and `mode`.
+pub fn accuracy_mixed(frags: &[(FragmentF64, EffectSet)], format: MixedFormat, mode: TableMode) -> Accuracy {
+    accuracy_of(frags, |f, e| crate::mixed::evaluate(f, e, format, mode))
+}
+
+/// The accuracy of `eval` (a fragment and its effect set to a footprint) on `frags`.
+fn accuracy_of(frags: &[(FragmentF64, EffectSet)], eval: impl Fn(&FragmentF64, EffectSet) -> FootprintF64) -> Accuracy {
     let mut a = Accuracy { fragments: frags.len(), ..Accuracy::default() };
     let (mut lods, mut angles, mut ratios, mut ks) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut probes_differ = 0;
     for (f, e) in frags {
         let r = reference::footprint(f);
-        let fp = crate::with_format!(format, S => crate::with_table!(mode, V => run_one::<S, V>(f, *e)));
+        let fp = eval(f, *e);
         let err = compare(&fp, &r);
         for (bit, rate) in a.flag_rates.iter_mut().enumerate() {
             *rate += f64::from(u8::from(fp.flags & (1 << bit) != 0));
