@@ -134,12 +134,6 @@ impl<F: Num> Wide<F> {
         Wide { a: F::neg(self.a), e: self.e }
     }
 
-    /// `self + other` for a term of the same exponent (no alignment).
-    #[inline(always)]
-    pub fn plus(self, other: Self) -> Self {
-        Wide { a: F::add(self.a, other.a), e: self.e }
-    }
-
     /// Whether the value is zero.
     #[inline(always)]
     pub fn is_zero(&self) -> bool {
