@@ -44,6 +44,12 @@ impl Flags {
         self.0 & other.0 == other.0
     }
 
+    /// The flags raised since `before` (those of `self` not in `before`).
+    #[inline(always)]
+    pub const fn since(self, before: Flags) -> Flags {
+        Flags(self.0 & !before.0)
+    }
+
     /// Raises the flags of `other`.
     pub fn insert(&mut self, other: Flags) {
         self.0 |= other.0;

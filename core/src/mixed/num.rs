@@ -5,7 +5,6 @@
 //! shift below is a constant once inlined. Floats: every representation change is the
 //! identity and every operation the plain float operation.
 
-use crate::intmath;
 use crate::scalar::{Exponent, F32Fast, Implicit};
 use core::fmt::Debug;
 
@@ -75,26 +74,42 @@ pub const fn mantissa_frac(bits: i32) -> i32 {
     bits - 2
 }
 
+/// `floor(sqrt(a))` of a `u64`: on x86-64 the hardware double root, one step from the floor
+/// (its error is below 2^-20), corrected by one comparison each way.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn sqrt_u64(a: u64) -> u64 {
+    let r = (libm::sqrt(a as f64) as u64).min(u32::MAX as u64);
+    if r * r > a {
+        r - 1
+    } else if r < u32::MAX as u64 && (r + 1) * (r + 1) <= a {
+        r + 1
+    } else {
+        r
+    }
+}
+
 /// `floor(sqrt(a))` of a `u64`, in 32-bit arithmetic when it fits, else multiply-only.
+#[cfg(not(target_arch = "x86_64"))]
 #[inline]
 fn sqrt_u64(a: u64) -> u64 {
     match u32::try_from(a) {
         Ok(small) => small.isqrt() as u64,
-        Err(_) => intmath::sqrt_floor(a) as u64,
+        Err(_) => crate::intmath::sqrt_floor(a) as u64,
     }
 }
 
 /// The divisor of the 32-bit format: a reciprocal where 64-bit division is a software
 /// routine (32-bit targets), the word itself where it is one instruction.
 #[cfg(target_pointer_width = "32")]
-type Divisor32 = intmath::Reciprocal;
+type Divisor32 = crate::intmath::Reciprocal;
 #[cfg(not(target_pointer_width = "32"))]
 type Divisor32 = i64;
 
 #[cfg(target_pointer_width = "32")]
 #[inline]
 fn divisor32(d: i32) -> Option<Divisor32> {
-    intmath::Reciprocal::new(d)
+    crate::intmath::Reciprocal::new(d)
 }
 #[cfg(not(target_pointer_width = "32"))]
 #[inline]
@@ -172,7 +187,11 @@ macro_rules! impl_fixed {
                 }
                 let significant = (<$uacc>::BITS - bits.leading_zeros()) as i32;
                 let shift = significant - mantissa_frac(<Self as Num>::BITS);
-                let m = if shift >= 0 { a.map(|x| (x >> shift) as $word) } else { a.map(|x| (x << -shift) as $word) };
+                // A loop, not `a.map`: LLVM kept the map's closure out of line at some sites.
+                let mut m = [0; N];
+                for (out, x) in m.iter_mut().zip(a) {
+                    *out = if shift >= 0 { (x >> shift) as $word } else { (x << -shift) as $word };
+                }
                 Some((m, shift + mantissa_frac(<Self as Num>::BITS) - frac))
             }
             #[inline(always)]
@@ -246,7 +265,7 @@ macro_rules! impl_fixed {
 }
 
 impl_fixed!(i16, i32, u32, "fx16", divisor: i32, |d| (d != 0).then_some(d as i32),
-    |n, d| n.checked_div(*d).unwrap_or(0) as i16, sqrt: |a| a.isqrt());
+    |n, d| n.checked_div(*d).unwrap_or(0) as i16, sqrt: |a| sqrt_u64(a as u64));
 impl_fixed!(i32, i64, u64, "fx32", divisor: Divisor32, |d| divisor32(d),
     |n, d| quotient32(n, d), sqrt: |a| sqrt_u64(a));
 impl_fixed!(i64, i128, u128, "fx64", divisor: i128, |d| (d != 0).then_some(d as i128),
@@ -402,6 +421,27 @@ impl_float!(F32Fast, f32, "f32fast", |x| x.0, |v| F32Fast(v), sqrt: micromath::F
 #[cfg(test)]
 mod tests {
     use super::Num;
+
+    /// The root every fixed format uses is the floor root: around every square and at the
+    /// ends of the range (the x86-64 one corrects a hardware double root).
+    #[test]
+    fn sqrt_u64_is_the_floor_root() {
+        let check = |a: u64| assert_eq!(super::sqrt_u64(a), a.isqrt(), "{a}");
+        for r in (0u64..1 << 12).chain((0..4096).map(|i| (1 << 32) - 1 - i)).chain((20..32).map(|k| 1 << k)) {
+            for a in [r * r, (r * r).wrapping_sub(1), r * r + 1, r * r + 2 * r] {
+                check(a);
+            }
+        }
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..100_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            check(x);
+            check(x >> (x % 64));
+        }
+        check(u64::MAX);
+    }
 
     #[test]
     fn normalise_puts_the_largest_in_half_to_one() {

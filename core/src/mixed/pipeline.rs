@@ -97,10 +97,13 @@ pub trait Eigenvectors: Copy + Default + Send + Sync + 'static {
 
 /// The frame of the bump: e1, e2 @M (unit), |n_I| @(M-1).
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Frame<F: Num> {
-    e1: [F; 3],
-    e2: [F; 3],
-    n_len: F,
+pub struct Frame<F: Num> {
+    /// e1.
+    pub e1: [F; 3],
+    /// e2.
+    pub e2: [F; 3],
+    /// |n_I|.
+    pub n_len: F,
 }
 
 /// `sum a_i b_i` of mantissas @M: @2M, exact (|.| < 8 for |a_i|, |b_i| <= 1, n <= 4).
@@ -284,14 +287,14 @@ fn dot_word<F: Num>(a: &[F; 3], b: &[F; 3]) -> F {
 }
 
 /// Step 3 (eq. 4) values reused by the derivatives, all with n's exponent e_n counted in.
-#[derive(Clone, Copy, Debug)]
-struct Reflection<F: Num> {
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reflection<F: Num> {
     /// v_r.
-    ray: Block<F, 3>,
+    pub ray: Block<F, 3>,
     /// n.n @(M-2) (value times 2^(2 e_n)).
-    nn: F,
+    pub nn: F,
     /// v.n @(M-2) (value times 2^e_n).
-    vn: F,
+    pub vn: F,
 }
 
 /// Step 3 (eq. 4): `v_r = v (n.n) - 2 n (v.n)`, both dot products @(M-2), both terms of
@@ -355,12 +358,16 @@ fn rotate<F: Num>(a: &[[F; 3]; 3], x: &Block<F, 3>) -> Block<F, 3> {
 
 /// Step 5: the face of a ray, its coordinates @M and `1/|r_m|` @(M-1) (in (1, 2]) with its
 /// exponent `-e_r`.
-#[derive(Clone, Copy, Debug)]
-struct FaceSample<F: Num> {
-    face: Face,
-    uv: [F; 2],
-    inv: F,
-    inv_e: F::Exp,
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FaceSample<F: Num> {
+    /// The face.
+    pub face: Face,
+    /// (u, v) @M.
+    pub uv: [F; 2],
+    /// `1/|r_m|` @(M-1), times `2^inv_e`.
+    pub inv: F,
+    /// The exponent of `1/|r_m|`.
+    pub inv_e: F::Exp,
 }
 
 /// `|x|` of a word as an accumulator.
@@ -466,12 +473,20 @@ fn factor<F: Num>(
     block_of(terms)
 }
 
-/// Steps 6-9 from F: K (normalised), its eigenvalues and r1, with the flags of step 9.
-struct Eigen<F: Num> {
-    k: Block<F, 3>,
-    lambda1_sq: Real<F>,
-    lambda2_sq: Real<F>,
-    major: [F; 2],
+/// Steps 6-9 from F: K (normalised), its eigenvalues and r1 @M.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Eigen<F: Num> {
+    /// K = (a, b, c).
+    pub k: Block<F, 3>,
+    /// lambda1^2.
+    pub lambda1_sq: Real<F>,
+    /// lambda2^2.
+    pub lambda2_sq: Real<F>,
+    /// r1.
+    pub major: [F; 2],
+    /// The normalised pair (c - a, 2b) r1 comes from (fixed point: ((c - a)/2, b) with one
+    /// more in the exponent).
+    pub pair: Block<F, 2>,
 }
 
 /// Steps 6-9 (eq. 3, 12-20): `K = F F^T` exact @2M (|.| <= 4), (c - a, 2b) normalised,
@@ -512,7 +527,7 @@ fn eigen<F: Num, E: Effects, V: Eigenvectors>(f: &Block<F, 8>, flags: &mut Flags
         let [ratio] = quotients([F::widen(det.v())], m, lambda1_sq.v(), m, m);
         let ratio = Block { m: [ratio], e: det.e.plus(-lambda1_sq.e.get()) }.normalised();
         let ratio = if ratio.v() < F::ZERO { Real::ZERO } else { ratio };
-        if wide::cmp(&ratio.wide(0), &lambda1_sq.wide(0)) == Ordering::Greater {
+        if wide::cmp_reals(&ratio, &lambda1_sq) == Ordering::Greater {
             lambda1_sq
         } else {
             ratio
@@ -525,34 +540,41 @@ fn eigen<F: Num, E: Effects, V: Eigenvectors>(f: &Block<F, 8>, flags: &mut Flags
     } else {
         V::major(d, b2, q)
     };
-    Eigen { k, lambda1_sq, lambda2_sq, major }
+    Eigen { k, lambda1_sq, lambda2_sq, major, pair }
+}
+
+/// The table entry of a nonzero normalised pair (c - a, 2b) @M: the number of split angles
+/// g_k with `|2b| cos 2g_k > |c - a| sin 2g_k` (exact products @2M, binary search over the
+/// T - 1 splits: ceil(log2 T) comparisons).
+#[inline(always)]
+pub fn table_entry<F: Num, const T: usize>(d: F, b2: F) -> usize {
+    let m = m_frac::<F>();
+    let consts = TableConstants::<T>::VALUES;
+    let (ad, ab) = (F::narrow(magnitude(d)), F::narrow(magnitude(b2)));
+    let passes = |k: usize| {
+        let cos = F::constant(consts.split_cos.get(k).copied().unwrap_or(0), m);
+        let sin = F::constant(consts.split_sin.get(k).copied().unwrap_or(0), m);
+        F::mul(ab, cos) > F::mul(ad, sin)
+    };
+    let (mut lo, mut hi) = (0, T - 1);
+    while lo < hi {
+        let mid = (lo + hi) / 2;
+        if passes(mid) {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    lo.min(T - 1)
 }
 
 impl<const T: usize> Eigenvectors for Table<T> {
-    /// The entry j = the number of split angles g_k with `|2b| cos 2g_k > |c - a| sin 2g_k`
-    /// (exact products @2M, binary search), `r1 = (sin, cos)` or `(cos, -sin)` of entry j
-    /// with the sign of alpha.
+    /// `r1 = (sin, cos)` or `(cos, -sin)` of [`table_entry`] with the sign of alpha.
     #[inline(always)]
     fn major<F: Num>(d: F, b2: F, _q: F) -> [F; 2] {
         let m = m_frac::<F>();
         let consts = TableConstants::<T>::VALUES;
-        let (ad, ab) = (magnitude(d), magnitude(b2));
-        let (ad, ab) = (F::narrow(ad), F::narrow(ab));
-        let passes = |k: usize| {
-            let cos = F::constant(consts.split_cos.get(k).copied().unwrap_or(0), m);
-            let sin = F::constant(consts.split_sin.get(k).copied().unwrap_or(0), m);
-            F::mul(ab, cos) > F::mul(ad, sin)
-        };
-        let (mut lo, mut hi) = (0, T - 1);
-        while lo < hi {
-            let mid = (lo + hi) / 2;
-            if passes(mid) {
-                lo = mid + 1;
-            } else {
-                hi = mid;
-            }
-        }
-        let j = lo.min(T - 1);
+        let j = table_entry::<F, T>(d, b2);
         let (sin, cos) = (F::constant(consts.sin[j], m), F::constant(consts.cos[j], m));
         let neg = |x: F| F::narrow(F::neg(F::widen(x)));
         let d_nonneg = d >= F::ZERO;
@@ -582,14 +604,14 @@ impl Eigenvectors for Exact {
 /// `(lambda1/N) r1` @P; `L = lambda face_size / 2`.
 #[inline(always)]
 fn assemble<F: Num>(axes: &[Real<F>; 2], major: &[F; 2], fs: u32, aniso: u32, flags: &mut Flags) -> (u32, F, [F; 2]) {
-    let (m, p) = (m_frac::<F>(), p_frac::<F>());
-    let texels = |r: &Real<F>| Wide::of(r.v(), m, r.e).scaled(fs as i32 - 1);
-    let (l1, l2) = (texels(&axes[0]), texels(&axes[1]));
-    let one = Wide::of(F::int(1, m), m, F::Exp::ZERO);
-    let at_least_one = |l: Wide<F>| if wide::cmp(&l, &one) == Ordering::Less { one } else { l };
+    let p = p_frac::<F>();
+    // Normalised reals compare by exponent, then mantissa (wide::cmp_reals).
+    let (l1, l2) = (axes[0].scaled(fs as i32 - 1), axes[1].scaled(fs as i32 - 1));
+    let one = Real::one();
+    let at_least_one = |l: Real<F>| if wide::cmp_reals(&l, &one) == Ordering::Less { one } else { l };
     let (c1, c2) = (at_least_one(l1), at_least_one(l2));
     let k0 = c1.lead().saturating_sub(c2.lead()).max(0);
-    let k = if wide::cmp(&c2.scaled(k0), &c1) != Ordering::Less { k0 } else { k0.saturating_add(1) };
+    let k = if wide::cmp_reals(&c2.scaled(k0), &c1) != Ordering::Less { k0 } else { k0.saturating_add(1) };
     let k = if k > aniso as i32 {
         flags.insert(Flags::ANISO_CLAMPED);
         aniso
@@ -597,11 +619,10 @@ fn assemble<F: Num>(axes: &[Real<F>; 2], major: &[F; 2], fs: u32, aniso: u32, fl
         k as u32
     };
     let scaled_major = l1.scaled(-(aniso as i32));
-    let arg = if wide::cmp(&l2, &scaled_major) == Ordering::Less { scaled_major } else { l2 };
-    let lod = if wide::cmp(&arg, &one) != Ordering::Greater {
+    let arg = if wide::cmp_reals(&l2, &scaled_major) == Ordering::Less { scaled_major } else { l2 };
+    let lod = if wide::cmp_reals(&arg, &one) != Ordering::Greater {
         F::ZERO
     } else {
-        let arg = block_of([arg]);
         // arg = m 2^(e - M), m in [1/2, 1): log2 arg = e + log2 m (floats: e = 0).
         let e = arg.exponent();
         if e > fs as i32 + 1 {
@@ -618,6 +639,7 @@ fn assemble<F: Num>(axes: &[Real<F>; 2], major: &[F; 2], fs: u32, aniso: u32, fl
             }
         }
     };
+    let m = m_frac::<F>();
     let step = major.map(|r| plain(Wide::product(axes[0].v(), m, r, m, axes[0].e).scaled(-(k as i32)), p, flags));
     (k, lod, step)
 }
@@ -681,10 +703,143 @@ fn relative<F: Num, const N: usize>(x: &Block<F, N>, base: F::Exp) -> Block<F, N
     Block { m: x.m, e: F::Exp::new(x.e.get().saturating_sub(base.get())) }
 }
 
+/// Step 10's outputs with the semi-axes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Assembly<F: Num> {
+    /// (lambda1, lambda2), one block.
+    pub axes: Block<F, 2>,
+    /// log2 N.
+    pub probes_log2: u32,
+    /// Level of detail @P.
+    pub lod: F,
+    /// Probe step @P.
+    pub step: [F; 2],
+}
+
+/// Steps 9-10 from the eigenvalues: the semi-axes (floor roots of lambda^2), then
+/// [`assemble`], the axes normalised together for the output.
+#[inline(always)]
+fn assembly<F: Num>(
+    l1sq: &Real<F>,
+    l2sq: &Real<F>,
+    major: &[F; 2],
+    fs: u32,
+    aniso: u32,
+    flags: &mut Flags,
+) -> Assembly<F> {
+    let axes = [wide::sqrt(l1sq.wide(0)), wide::sqrt(l2sq.wide(0))];
+    let (probes_log2, lod, step) = assemble(&axes, major, fs, aniso, flags);
+    Assembly { axes: block_of([axes[0].wide(0), axes[1].wide(0)]), probes_log2, lod, step }
+}
+
+/// One stage's inputs and outputs, as [`trace`] tells a [`Sink`] (`hdl-tests/INTERFACE.md`
+/// names the same fields); `flags` is what the stage alone raised (each flag has one stage
+/// that raises it, so that is what it added). The fields are the
+/// stage function's arguments and results, named as there.
+#[allow(missing_docs)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Stage<F: Num> {
+    /// Step 1, [`frame`]: n_I's and h's mantissas.
+    Frame { n: [F; 3], h: [F; 3], frame: Frame<F>, flags: Flags },
+    /// Step 2, [`perturbed_normal`].
+    Normal { n: [F; 3], frame: Frame<F>, b: Block<F, 2>, n_mod: Block<F, 3> },
+    /// Step 3, [`reflect`]: v's mantissas.
+    Reflect { v: [F; 3], n: Block<F, 3>, reflection: Reflection<F>, flags: Flags },
+    /// Step 4, [`derivative`]: dv's exponent relative to v's, dn's to n_I's.
+    Derivative { v: [F; 3], dv: Block<F, 3>, n: Block<F, 3>, dn: Block<F, 3>, nn: F, vn: F, dr: Block<F, 3> },
+    /// Step 7, [`bump_derivative`] of a frame vector w.
+    BumpDerivative { v: [F; 3], n: Block<F, 3>, w: [F; 3], vn: F, dr: Block<F, 3> },
+    /// [`rotate`].
+    Rotate { a: [[F; 3]; 3], x: Block<F, 3>, y: Block<F, 3> },
+    /// Step 5, [`select_face`].
+    Face { ray: Block<F, 3>, sample: FaceSample<F>, flags: Flags },
+    /// [`project`].
+    Project { face: Face, uv: [F; 2], x: Block<F, 3>, y: Block<F, 2> },
+    /// Steps 6-7, [`factor`]; without bump, `m_e`, `rough` and `n_len` are zero.
+    Factor {
+        inv: F,
+        inv_e: F::Exp,
+        d: [Block<F, 2>; 2],
+        rho: Real<F>,
+        m_e: [Block<F, 2>; 2],
+        rough: Block<F, 3>,
+        n_len: F,
+        f: Block<F, 8>,
+    },
+    /// Steps 6-9, [`eigen`].
+    Eigen { f: Block<F, 8>, eigen: Eigen<F>, flags: Flags },
+    /// Steps 9-10, [`assembly`]: fs and aniso as clamped.
+    Assembly { l1sq: Real<F>, l2sq: Real<F>, major: [F; 2], fs: u32, aniso: u32, out: Assembly<F>, flags: Flags },
+}
+
+/// Where [`trace`] tells each stage's values.
+pub trait Sink<F: Num> {
+    /// Receives a stage (built only when the sink wants it).
+    fn put(&mut self, stage: impl FnOnce() -> Stage<F>);
+}
+
+/// The sink of [`footprint`]: nothing is built or stored.
+impl<F: Num> Sink<F> for () {
+    #[inline(always)]
+    fn put(&mut self, _: impl FnOnce() -> Stage<F>) {}
+}
+
+/// [`derivative`], told to the sink (plain functions, not closures: LLVM kept repeated
+/// closures of a stage out of line).
+#[inline(always)]
+fn traced_derivative<F: Num, E: Effects, S: Sink<F>>(
+    v: &[F; 3],
+    dv: &Block<F, 3>,
+    n: &Block<F, 3>,
+    dn: &Block<F, 3>,
+    r: &Reflection<F>,
+    sink: &mut S,
+) -> Block<F, 3> {
+    let dr = derivative::<F, E>(v, dv, n, dn, r);
+    sink.put(|| Stage::Derivative { v: *v, dv: *dv, n: *n, dn: *dn, nn: r.nn, vn: r.vn, dr });
+    dr
+}
+
+/// [`bump_derivative`], told to the sink.
+#[inline(always)]
+fn traced_bump<F: Num, S: Sink<F>>(
+    v: &[F; 3],
+    n: &Block<F, 3>,
+    w: &[F; 3],
+    r: &Reflection<F>,
+    sink: &mut S,
+) -> Block<F, 3> {
+    let dr = bump_derivative(v, n, w, r);
+    sink.put(|| Stage::BumpDerivative { v: *v, n: *n, w: *w, vn: r.vn, dr });
+    dr
+}
+
+/// [`rotate`], told to the sink.
+#[inline(always)]
+fn traced_rotate<F: Num, S: Sink<F>>(a: &[[F; 3]; 3], x: &Block<F, 3>, sink: &mut S) -> Block<F, 3> {
+    let y = rotate(a, x);
+    sink.put(|| Stage::Rotate { a: *a, x: *x, y });
+    y
+}
+
+/// [`project`], told to the sink.
+#[inline(always)]
+fn traced_project<F: Num, S: Sink<F>>(s: &FaceSample<F>, x: &Block<F, 3>, sink: &mut S) -> Block<F, 2> {
+    let y = project(s, x);
+    sink.put(|| Stage::Project { face: s.face, uv: s.uv, x: *x, y });
+    y
+}
+
 /// The footprint of one fragment in the mixed pipeline with effect set `E` and eigenvector
 /// mode `V`. A non-finite float input gives the degenerate output with `saturated`; a float
 /// run that overflows has its non-finite outputs saturated and flagged.
 pub fn footprint<F: Num, E: Effects, V: Eigenvectors>(frag: &Fragment<F>) -> Footprint<F> {
+    trace::<F, E, V, ()>(frag, &mut ())
+}
+
+/// [`footprint`], telling `sink` every stage's inputs and outputs.
+#[inline(always)]
+pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>, sink: &mut S) -> Footprint<F> {
     let mut flags = Flags::NONE;
     let (fs, aniso) = (frag.face_size_log2.min(30), frag.max_aniso_log2.min(16));
     if !inputs_finite::<F, E>(frag) {
@@ -703,46 +858,87 @@ pub fn footprint<F: Num, E: Effects, V: Eigenvectors>(frag: &Fragment<F>) -> Foo
         (Block::ZERO, Block::ZERO)
     };
     let (v, n_i) = (v.m, n_i.m);
-    let fr = if E::BUMP { Some(frame(&n_i, &frag.h.m, &mut flags)) } else { None };
+    let fr = if E::BUMP {
+        let before = flags;
+        let fr = frame(&n_i, &frag.h.m, &mut flags);
+        sink.put(|| Stage::Frame { n: n_i, h: frag.h.m, frame: fr, flags: flags.since(before) });
+        Some(fr)
+    } else {
+        None
+    };
     let n = match &fr {
-        Some(fr) => perturbed_normal(&n_i, fr, &frag.b),
+        Some(fr) => {
+            let n = perturbed_normal(&n_i, fr, &frag.b);
+            sink.put(|| Stage::Normal { n: n_i, frame: *fr, b: frag.b, n_mod: n });
+            n
+        }
         None => Block { m: n_i, e: F::Exp::ZERO },
     };
+    let before = flags;
     let r = reflect(&v, &n, &mut flags);
+    sink.put(|| Stage::Reflect { v, n, reflection: r, flags: flags.since(before) });
     if r.ray.is_zero() {
         return degenerate(fs, flags);
     }
     let mut ray = r.ray;
-    let mut dr = [derivative::<F, E>(&v, &dv_dx, &n, &dn_dx, &r), derivative::<F, E>(&v, &dv_dy, &n, &dn_dy, &r)];
-    let mut bump = fr.as_ref().map(|fr| [bump_derivative(&v, &n, &fr.e1, &r), bump_derivative(&v, &n, &fr.e2, &r)]);
+    let mut dr = [
+        traced_derivative::<F, E, S>(&v, &dv_dx, &n, &dn_dx, &r, sink),
+        traced_derivative::<F, E, S>(&v, &dv_dy, &n, &dn_dy, &r, sink),
+    ];
+    let mut bump = match &fr {
+        Some(fr) => Some([traced_bump(&v, &n, &fr.e1, &r, sink), traced_bump(&v, &n, &fr.e2, &r, sink)]),
+        None => None,
+    };
     if E::ROTATION {
         let a = &frag.rotation;
-        ray = rotate(a, &ray);
-        dr = dr.map(|x| rotate(a, &x));
-        bump = bump.map(|b| b.map(|x| rotate(a, &x)));
-    }
-    let sample = select_face(&ray, &mut flags);
-    let d = dr.map(|x| project(&sample, &x));
-    let columns = match (bump, fr) {
-        (Some(b), Some(fr)) => {
-            Some(BumpColumns { m_e: b.map(|x| project(&sample, &x)), rough: frag.rough, n_len: fr.n_len })
+        ray = traced_rotate(a, &ray, sink);
+        dr = [traced_rotate(a, &dr[0], sink), traced_rotate(a, &dr[1], sink)];
+        if let Some([p, q]) = bump {
+            bump = Some([traced_rotate(a, &p, sink), traced_rotate(a, &q, sink)]);
         }
+    }
+    let before = flags;
+    let sample = select_face(&ray, &mut flags);
+    sink.put(|| Stage::Face { ray, sample, flags: flags.since(before) });
+    let d = [traced_project(&sample, &dr[0], sink), traced_project(&sample, &dr[1], sink)];
+    let columns = match (bump, fr) {
+        (Some([p, q]), Some(fr)) => Some(BumpColumns {
+            m_e: [traced_project(&sample, &p, sink), traced_project(&sample, &q, sink)],
+            rough: frag.rough,
+            n_len: fr.n_len,
+        }),
         _ => None,
     };
     let f = factor(&sample, &d, &frag.pixel_radius, columns.as_ref());
+    sink.put(|| {
+        let (m_e, rough, n_len) =
+            columns.as_ref().map_or(([Block::ZERO; 2], Block::ZERO, F::ZERO), |c| (c.m_e, c.rough, c.n_len));
+        Stage::Factor { inv: sample.inv, inv_e: sample.inv_e, d, rho: frag.pixel_radius, m_e, rough, n_len, f }
+    });
+    let before = flags;
     let eig = eigen::<F, E, V>(&f, &mut flags);
-    let axes = [wide::sqrt(eig.lambda1_sq.wide(0)), wide::sqrt(eig.lambda2_sq.wide(0))];
-    let (k, lod, step) = assemble(&axes, &eig.major, fs, aniso, &mut flags);
+    sink.put(|| Stage::Eigen { f, eigen: eig, flags: flags.since(before) });
+    let before = flags;
+    let out = assembly(&eig.lambda1_sq, &eig.lambda2_sq, &eig.major, fs, aniso, &mut flags);
+    sink.put(|| Stage::Assembly {
+        l1sq: eig.lambda1_sq,
+        l2sq: eig.lambda2_sq,
+        major: eig.major,
+        fs,
+        aniso,
+        out,
+        flags: flags.since(before),
+    });
     let mut fp = Footprint {
         face: sample.face,
         uv: sample.uv,
         k: eig.k,
-        axes: block_of([axes[0].wide(0), axes[1].wide(0)]),
+        axes: out.axes,
         major: eig.major,
-        probes: 1 << k,
-        probes_log2: k,
-        lod,
-        step,
+        probes: 1 << out.probes_log2,
+        probes_log2: out.probes_log2,
+        lod: out.lod,
+        step: out.step,
         flags,
     };
     if !F::Exp::CARRIED {

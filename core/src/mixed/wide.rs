@@ -99,6 +99,48 @@ impl<F: Num> Real<F> {
     pub fn v(&self) -> F {
         self.m[0]
     }
+
+    /// One, normalised (`1/2 2^1`; floats: 1).
+    #[inline(always)]
+    pub fn one() -> Self {
+        Block { m: [F::int(1, m_frac::<F>() - 1)], e: F::Exp::new(1) }
+    }
+
+    /// The value times `2^k` (fixed: an exponent change; floats: a multiply).
+    #[inline(always)]
+    pub fn scaled(self, k: i32) -> Self {
+        if F::Exp::CARRIED {
+            Block { m: self.m, e: self.e.plus(k) }
+        } else {
+            Block { m: [F::narrow(F::times_pow2(F::widen(self.v()), k))], e: self.e }
+        }
+    }
+
+    /// The leading bit of a nonzero nonnegative normalised real: it lies in
+    /// [2^lead, 2^(lead + 1)) (fixed: `e - 1`, the mantissa lying in [1/2, 1)).
+    #[inline(always)]
+    pub fn lead(&self) -> i32 {
+        if F::Exp::CARRIED {
+            self.e.get().saturating_sub(1)
+        } else {
+            F::lead(F::widen(self.v()))
+        }
+    }
+}
+
+/// Exact comparison of two nonnegative normalised reals: zero below everything, then by
+/// exponent, then by mantissa (fixed point); by value (floats).
+#[inline(always)]
+pub fn cmp_reals<F: Num>(a: &Real<F>, b: &Real<F>) -> Ordering {
+    if !F::Exp::CARRIED {
+        return a.v().partial_cmp(&b.v()).unwrap_or(Ordering::Equal);
+    }
+    match (a.is_zero(), b.is_zero()) {
+        (true, true) => Ordering::Equal,
+        (true, false) => Ordering::Less,
+        (false, true) => Ordering::Greater,
+        _ => a.e.get().cmp(&b.e.get()).then(a.v().partial_cmp(&b.v()).unwrap_or(Ordering::Equal)),
+    }
 }
 
 impl<F: Num> Wide<F> {
