@@ -96,7 +96,7 @@ fn whole_range_inputs_are_answered(format: Format) {
 
 /// The plain f64 reference and `--trace` on the same fragments: no panic, and either an
 /// answer without nulls or an error record saying why (the reference overflows or
-/// underflows where the core rescales; a trace cannot export a saturating input).
+/// underflows where the core rescales).
 #[test]
 fn reference_and_trace_answer_the_whole_range() {
     let fixed = prop::sample::select(Format::ALL[3..].to_vec());
@@ -106,8 +106,9 @@ fn reference_and_trace_answer_the_whole_range() {
             Ok(out) => prop_assert!(!has_null(&out), "{line}: {out}"),
             Err(e) => prop_assert!(e.contains("not finite"), "{line}: {e}"),
         }
+        // The trace runs the format's mixed successor, which converts every finite input.
         if let Err(e) = eval::answer(&line, Engine::Trace(format, 10)) {
-            prop_assert!(e.contains("saturates"), "{line}: {e}");
+            prop_assert!(false, "{line}: {e}");
         }
     });
 }

@@ -62,9 +62,10 @@ enum Command {
         /// Add the hard cases of method.md section 3.
         #[arg(long)]
         hard: bool,
-        /// Fixed-point format.
-        #[arg(long, value_enum, default_value = "i16f16")]
-        format: Format,
+        /// Fixed-point format of the mixed pipeline: fx32, fx16, fx64, or one of today's
+        /// names for its successor (i16f16 and i8f24: fx32; i4f12 and i1f15: fx16; i32f32: fx64).
+        #[arg(long, default_value = "fx32", value_parser = footprint_sim::mixed::MixedFormat::parse)]
+        format: footprint_sim::mixed::MixedFormat,
         /// Eigenvector table size: 10, 16, 32, 64.
         #[arg(long, default_value_t = 10)]
         table: usize,

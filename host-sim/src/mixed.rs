@@ -78,6 +78,20 @@ impl MixedFormat {
         }
     }
 
+    /// The successor of one of today's formats (decision 39).
+    pub fn successor(f: Format) -> MixedFormat {
+        MixedFormat::ALL.into_iter().find(|m| m.succeeds().contains(&f)).unwrap_or(MixedFormat::Fx32)
+    }
+
+    /// A format by name: its own, or one of today's names for its successor (decision 39).
+    pub fn parse(s: &str) -> Result<MixedFormat, String> {
+        use clap::ValueEnum;
+        MixedFormat::from_str(s, true).or_else(|_| Format::from_str(s, true).map(MixedFormat::successor)).map_err(|_| {
+            let names: Vec<&str> = MixedFormat::ALL.iter().map(|f| f.name()).collect();
+            format!("unknown format {s:?}: {} or one of today's names (i16f16, i4f12, ...)", names.join(", "))
+        })
+    }
+
     /// The name on the command line.
     pub fn name(self) -> &'static str {
         match self {

@@ -1,21 +1,19 @@
-//! `footprint vectors`: `$readmemh` test vectors of the core's fixed-point pipeline for the
-//! RTL unit (`hdl-tests/`), one file per stage the effect set enables plus the whole unit,
-//! and a JSON manifest. The stages, their fields and their order are those of
-//! `hdl-tests/INTERFACE.md`; every stage is recomputed from the values `trace` passes it,
-//! with its own flags, and checked against the trace.
+//! `footprint vectors`: `$readmemh` test vectors of the mixed pipeline (decision 39) in a
+//! fixed format, for the RTL unit (`hdl-tests/`): one file per stage the effect set enables
+//! plus the whole unit, and a JSON manifest. The stages, their fields and their order are
+//! those of `hdl-tests/INTERFACE.md`; each stage's values are what
+//! [`footprint_core::mixed::pipeline::trace`] passes it and gets back, and the traced
+//! footprint must equal the untraced one.
 
-use crate::convert::{self, HostScalar};
-use crate::formats::Format;
 use crate::fragment::FragmentF64;
 use crate::imaging::write_atomic;
+use crate::mixed::{self, HostNum, MixedFormat};
 use crate::{corpus, demo, hard, render};
-use fixed::traits::Fixed;
-use footprint_core::covariance::{self, BumpColumns};
-use footprint_core::eigen::{self, Eigen};
-use footprint_core::math::{self, Block};
-use footprint_core::reflect::{self, Reflection};
+use footprint_core::mixed::pipeline::{self, p_frac, table_entry, Sink, Stage};
+use footprint_core::mixed::wide::{m_frac, t_frac};
+use footprint_core::mixed::Block;
 use footprint_core::table::TableConstants;
-use footprint_core::{assembly, cube, frame, normal, trace, EffectSet, Effects, Face, Flags, Fragment, Table};
+use footprint_core::{EffectSet, Effects, Exponent, Face, Flags, Table};
 use glam::{DMat3, DVec3};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -27,43 +25,40 @@ use std::path::PathBuf;
 const EXP_BITS: u32 = 32;
 /// Width of the flags field (core/src/flags.rs).
 const FLAG_BITS: u32 = 9;
-/// The flags no input can raise (method.md 2b: `div_guard` covers divisors other guards
-/// already exclude), left out of the coverage requirement.
+/// The flags no input can raise in fixed point (method.md 2b: `div_guard` covers divisors
+/// other guards already exclude; `degenerate` inputs of the mixed formats convert exactly),
+/// left out of the coverage requirement.
 const UNREACHABLE: &[&str] = &["div_guard"];
 /// Clocks from a fragment's inputs to its footprint in the RTL unit (`hdl-tests/rtl/fp_unit.v`:
 /// one combinational datapath, registered outputs); its testbench reads it from the manifest.
 const UNIT_LATENCY: u32 = 1;
 
-/// A fixed format as raw words.
-pub trait RawWord: HostScalar {
-    /// Bits of the raw word.
-    const WORD_BITS: u32;
-    /// Fraction bits.
-    const FRAC: u32;
+/// A fixed format of the mixed pipeline as raw words.
+pub trait RawWord: HostNum {
     /// The raw two's-complement word.
-    fn raw(self) -> i64;
+    fn raw(self) -> i128;
 }
 
-impl<T: HostScalar + Fixed> RawWord for T
-where
-    T::Bits: Into<i64>,
-{
-    const WORD_BITS: u32 = T::INT_NBITS + T::FRAC_NBITS;
-    const FRAC: u32 = T::FRAC_NBITS;
-    fn raw(self) -> i64 {
-        self.to_bits().into()
-    }
+macro_rules! raw_word {
+    ($($t:ty),*) => {$(
+        impl RawWord for $t {
+            fn raw(self) -> i128 {
+                self as i128
+            }
+        }
+    )*};
 }
+raw_word!(i16, i32, i64);
 
-/// What a field holds; signedness, fraction bits and rules follow from it.
+/// What a field holds; signedness and rules follow from it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Kind {
-    /// A block mantissa (raw word).
+    /// A block mantissa @M (raw word).
     Mantissa,
     /// A block exponent (i32).
     Exponent,
-    /// A plain value of the format (raw word).
-    Plain,
+    /// A word of a fixed binary point (raw word).
+    Word,
     /// The 9 status flags.
     Flags,
     /// A face code.
@@ -72,38 +67,38 @@ enum Kind {
     Count,
 }
 
-/// One field of a vector.
+/// One field of a vector; `point` is the binary point of a mantissa or word.
 #[derive(Clone, Debug, PartialEq, Eq)]
 struct Field {
     name: String,
     input: bool,
     kind: Kind,
     width: u32,
+    point: i32,
 }
 
 impl Field {
-    fn manifest(&self, frac: u32) -> Value {
-        let (signed, frac_bits, rounding, overflow) = match self.kind {
-            Kind::Mantissa if self.input => (true, frac, "as given", "none"),
+    fn manifest(&self) -> Value {
+        let (signed, rounding, overflow) = match self.kind {
+            Kind::Mantissa | Kind::Word if self.input => (true, "as given", "none"),
             Kind::Mantissa => (
                 true,
-                frac,
-                "block-normalised: exact products and sums, one floor per normalisation; quotients \
-                 truncate toward zero, roots floor (core/src/math.rs)",
-                "none within a block (normalised); a saturating step raises flags bit 0",
+                "block-normalised (largest |m| in [1/2, 1)): exact products and sums, floor at each \
+                 normalisation and alignment; quotients truncate, roots floor (decision 39)",
+                "none",
             ),
-            Kind::Exponent => (true, 0, "exact", "i32 saturating add and subtract"),
-            Kind::Plain if self.input => (true, frac, "as given", "none"),
-            Kind::Plain => (true, frac, "floor (math::to_plain)", "saturates to the word's range, flags bit 0"),
-            Kind::Flags => (false, 0, "bit set, core/src/flags.rs order", "none"),
-            Kind::Face | Kind::Count => (false, 0, "exact", "none"),
+            Kind::Word => (true, "floor at the site's point, exact where its range allows (decision 39)", "none"),
+            Kind::Exponent => (true, "exact", "i32 saturating add"),
+            Kind::Flags => (false, "bit set, core/src/flags.rs order", "none"),
+            Kind::Face | Kind::Count => (false, "exact", "none"),
         };
+        let point = matches!(self.kind, Kind::Mantissa | Kind::Word).then_some(self.point);
         json!({
             "name": self.name,
             "direction": if self.input { "input" } else { "output" },
             "signed": signed,
             "width": self.width,
-            "frac_bits": frac_bits,
+            "frac_bits": point,
             "rounding": rounding,
             "overflow": overflow,
         })
@@ -120,46 +115,50 @@ struct Vector {
 }
 
 impl Vector {
-    fn push(&mut self, name: String, input: bool, kind: Kind, width: u32, value: i128) {
-        self.fields.push(Field { name, input, kind, width });
+    fn push(&mut self, name: String, input: bool, kind: Kind, width: u32, point: i32, value: i128) -> &mut Self {
+        self.fields.push(Field { name, input, kind, width, point });
         self.values.push(value);
+        self
     }
-    fn block<S: RawWord, const N: usize>(&mut self, name: &str, input: bool, b: &Block<S, N>) -> &mut Self {
-        for (i, m) in b.mantissa.iter().enumerate() {
+    fn block<F: RawWord, const N: usize>(&mut self, name: &str, input: bool, b: &Block<F, N>) -> &mut Self {
+        for (i, m) in b.m.iter().enumerate() {
             let field = if N == 1 { format!("{name}.m") } else { format!("{name}.m{i}") };
-            self.push(field, input, Kind::Mantissa, S::WORD_BITS, m.raw() as i128);
+            self.push(field, input, Kind::Mantissa, F::BITS as u32, m_frac::<F>(), m.raw());
         }
-        self.push(format!("{name}.e"), input, Kind::Exponent, EXP_BITS, b.exponent() as i128);
-        self
+        self.exponent(&format!("{name}.e"), input, b.exponent())
     }
-    fn plain<S: RawWord>(&mut self, name: &str, input: bool, x: S) -> &mut Self {
-        self.push(name.to_string(), input, Kind::Plain, S::WORD_BITS, x.raw() as i128);
-        self
-    }
-    /// The plain rotation A, row-major (`a00` .. `a22`), as inputs.
-    fn rotation<S: RawWord>(&mut self, a: &[[S; 3]; 3]) -> &mut Self {
-        for (r, row) in a.iter().enumerate() {
-            for (c, x) in row.iter().enumerate() {
-                self.plain(&format!("a{r}{c}"), true, *x);
-            }
+    /// A block's mantissas without its exponent (a stage that reads only them).
+    fn mantissas<F: RawWord>(&mut self, name: &str, input: bool, m: &[F]) -> &mut Self {
+        for (i, x) in m.iter().enumerate() {
+            self.push(format!("{name}.m{i}"), input, Kind::Mantissa, F::BITS as u32, m_frac::<F>(), x.raw());
         }
         self
+    }
+    fn word<F: RawWord>(&mut self, name: &str, input: bool, x: F, point: i32) -> &mut Self {
+        self.push(name.to_string(), input, Kind::Word, F::BITS as u32, point, x.raw())
+    }
+    /// Plain words `name.0 ..` at one point.
+    fn words<F: RawWord>(&mut self, name: &str, input: bool, xs: &[F], point: i32) -> &mut Self {
+        for (i, x) in xs.iter().enumerate() {
+            self.word(&format!("{name}.{i}"), input, *x, point);
+        }
+        self
+    }
+    fn exponent(&mut self, name: &str, input: bool, e: i32) -> &mut Self {
+        self.push(name.to_string(), input, Kind::Exponent, EXP_BITS, 0, e as i128)
     }
     fn count(&mut self, name: &str, input: bool, width: u32, x: u32) -> &mut Self {
-        self.push(name.to_string(), input, Kind::Count, width, x as i128);
-        self
+        self.push(name.to_string(), input, Kind::Count, width, 0, x as i128)
     }
     fn face(&mut self, name: &str, input: bool, face: Face) -> &mut Self {
-        self.push(name.to_string(), input, Kind::Face, 3, face.code() as i128);
         if !input {
             self.face = Some(face);
         }
-        self
+        self.push(name.to_string(), input, Kind::Face, 3, 0, face.code() as i128)
     }
     fn flags(&mut self, f: Flags) -> &mut Self {
-        self.push("flags".to_string(), false, Kind::Flags, FLAG_BITS, f.0 as i128);
         self.flags = Some(f);
-        self
+        self.push("flags".to_string(), false, Kind::Flags, FLAG_BITS, 0, f.0 as i128)
     }
     fn line(&self) -> String {
         let words: Vec<String> = self
@@ -254,8 +253,8 @@ pub struct Options {
     pub source: Source,
     /// Add the hard cases of method.md section 3.
     pub hard: bool,
-    /// A fixed format.
-    pub format: Format,
+    /// A fixed format of the mixed pipeline.
+    pub format: MixedFormat,
     /// Eigenvector table size: 10, 16, 32 or 64.
     pub table: usize,
     /// The effect set (random and hard fragments; a scene brings its own).
@@ -440,257 +439,178 @@ fn fragments(opts: &Options) -> Result<(Vec<FragmentF64>, EffectSet, Value), Str
 /// An export in a fixed format, with what the manifest says of the format.
 struct Exported {
     export: Export,
-    word_bits: u32,
-    frac: u32,
+    word_bits: i32,
+    /// The mantissa, wide and plain-output points.
+    points: [i32; 3],
     /// The eigenvector table's constants (see [`table_constants`]).
     constants: Value,
 }
 
-/// The one dispatch from the run-time format to its type: vectors are raw bits, so fixed
-/// formats only.
-fn export_format(frags: &[FragmentF64], effects: EffectSet, table: usize, format: Format) -> Result<Exported, String> {
-    fn export<S: RawWord>(
-        frags: &[FragmentF64],
-        effects: EffectSet,
-        table: usize,
-        format: Format,
-    ) -> Result<Exported, String> {
+/// The one dispatch from the run-time format to its word type: vectors are raw bits, so
+/// fixed formats only.
+fn export_format(
+    frags: &[FragmentF64],
+    effects: EffectSet,
+    table: usize,
+    format: MixedFormat,
+) -> Result<Exported, String> {
+    fn export<F: RawWord>(frags: &[FragmentF64], effects: EffectSet, table: usize) -> Result<Exported, String> {
         let export = footprint_core::with_effects!(effects, E => match table {
-            16 => export_with::<S, E, 16>(frags, format),
-            32 => export_with::<S, E, 32>(frags, format),
-            64 => export_with::<S, E, 64>(frags, format),
-            _ => export_with::<S, E, 10>(frags, format),
+            16 => export_with::<F, E, 16>(frags),
+            32 => export_with::<F, E, 32>(frags),
+            64 => export_with::<F, E, 64>(frags),
+            _ => export_with::<F, E, 10>(frags),
         })?;
-        Ok(Exported { export, word_bits: S::WORD_BITS, frac: S::FRAC, constants: table_constants_in::<S>(table) })
+        Ok(Exported {
+            export,
+            word_bits: F::BITS,
+            points: [m_frac::<F>(), t_frac::<F>(), p_frac::<F>()],
+            constants: table_constants_in::<F>(table),
+        })
     }
     match format {
-        Format::I16f16 => export::<fixed::types::I16F16>(frags, effects, table, format),
-        Format::I8f24 => export::<fixed::types::I8F24>(frags, effects, table, format),
-        Format::I32f32 => export::<fixed::types::I32F32>(frags, effects, table, format),
-        Format::I4f12 => export::<fixed::types::I4F12>(frags, effects, table, format),
-        Format::I1f15 => export::<fixed::types::I1F15>(frags, effects, table, format),
+        MixedFormat::Fx64 => export::<i64>(frags, effects, table),
+        MixedFormat::Fx32 => export::<i32>(frags, effects, table),
+        MixedFormat::Fx16 => export::<i16>(frags, effects, table),
         f => Err(format!("format {}: vectors and traces need a fixed-point format (raw bits)", f.name())),
     }
 }
 
-fn export_with<S: RawWord, E: Effects, const T: usize>(
-    frags: &[FragmentF64],
-    format: Format,
-) -> Result<Export, String> {
+fn export_with<F: RawWord, E: Effects, const T: usize>(frags: &[FragmentF64]) -> Result<Export, String> {
     let mut export = Export::new(T);
     for (i, f) in frags.iter().enumerate() {
-        let (frag, conversion) = convert::fragment::<S>(f);
+        let (frag, conversion) = mixed::fragment::<F>(f);
         if conversion.contains(Flags::SATURATED) {
-            export.unrepresentable.push(format!("fragment {i}: an input saturates in {}", format.name()));
+            export.unrepresentable.push(format!("fragment {i}: an input saturates in {}", F::NAME));
             continue;
         }
-        fragment_vectors::<S, E, T>(&frag, &mut export).map_err(|e| format!("fragment {i}: {e}"))?;
+        fragment_vectors::<F, E, T>(&frag, &mut export).map_err(|e| format!("fragment {i}: {e}"))?;
         export.fragments += 1;
     }
     Ok(export)
 }
 
-/// A stage's fresh result must equal what `trace` recorded.
-fn same<X: PartialEq>(stage: &str, fresh: &X, traced: &X) -> Result<(), String> {
-    if fresh == traced {
-        Ok(())
-    } else {
-        Err(format!("internal: stage {stage} recomputed differs from the trace"))
+/// The sink that turns each stage [`trace`](pipeline::trace) tells into its vector.
+struct Recorder<'a, const T: usize> {
+    export: &'a mut Export,
+    /// The table bin of the fragment's r1 (none when isotropic or not reached).
+    bin: Option<usize>,
+    error: Option<String>,
+}
+
+impl<F: RawWord, const T: usize> Sink<F> for Recorder<'_, T> {
+    fn put(&mut self, stage: impl FnOnce() -> Stage<F>) {
+        let (name, v, bin) = stage_vector::<F, T>(&stage());
+        if name == "eigen" {
+            self.bin = bin;
+        }
+        if let Err(e) = self.export.add(name, &v, bin) {
+            self.error.get_or_insert(e);
+        }
     }
 }
 
-/// The table bin of K (None when isotropic: r1 comes from no bin).
-fn table_bin<S: RawWord, const T: usize>(k: &Block<S, 3>) -> Option<usize> {
-    let sh = eigen::shape(k, &mut Flags::default());
-    if sh.c_minus_a.is_zero() && sh.b.is_zero() {
-        return None;
-    }
-    Some(eigen::table_index::<S, T>(&sh).min(T - 1))
+/// A stage's file name and vector (hdl-tests/INTERFACE.md), with its table bin.
+fn stage_vector<F: RawWord, const T: usize>(stage: &Stage<F>) -> (&'static str, Vector, Option<usize>) {
+    let (m, p) = (m_frac::<F>(), p_frac::<F>());
+    let mut v = Vector::default();
+    let mut bin = None;
+    let name = match stage {
+        Stage::Frame { n, h, frame, flags } => {
+            v.mantissas("n", true, n).mantissas("h", true, h);
+            v.words("e1", false, &frame.e1, m).words("e2", false, &frame.e2, m);
+            v.word("n_len", false, frame.n_len, m - 1).flags(*flags);
+            "frame"
+        }
+        Stage::Normal { n, frame, b, n_mod } => {
+            v.mantissas("n", true, n).words("e1", true, &frame.e1, m).words("e2", true, &frame.e2, m);
+            v.word("n_len", true, frame.n_len, m - 1).block("b", true, b).block("n_mod", false, n_mod);
+            "normal"
+        }
+        Stage::Reflect { v: view, n, reflection, flags } => {
+            v.mantissas("v", true, view).block("n", true, n).block("ray", false, &reflection.ray);
+            v.word("nn", false, reflection.nn, m - 2).word("vn", false, reflection.vn, m - 2).flags(*flags);
+            "reflect"
+        }
+        Stage::Derivative { v: view, dv, n, dn, nn, vn, dr } => {
+            v.mantissas("v", true, view).block("dv", true, dv).block("n", true, n).block("dn", true, dn);
+            v.word("nn", true, *nn, m - 2).word("vn", true, *vn, m - 2).block("dr", false, dr);
+            "derivative"
+        }
+        Stage::BumpDerivative { v: view, n, w, vn, dr } => {
+            v.mantissas("v", true, view).block("n", true, n).words("w", true, w, m);
+            v.word("vn", true, *vn, m - 2).block("dr", false, dr);
+            "bump_derivative"
+        }
+        Stage::Rotate { a, x, y } => {
+            v.words("a", true, a.as_flattened(), m).block("x", true, x).block("y", false, y);
+            "rotate"
+        }
+        Stage::Face { ray, sample, flags } => {
+            v.block("ray", true, ray).face("face", false, sample.face).words("uv", false, &sample.uv, m);
+            v.word("inv", false, sample.inv, m - 1).exponent("inv_e", false, sample.inv_e.get()).flags(*flags);
+            "face"
+        }
+        Stage::Project { face, uv, x, y } => {
+            v.face("face", true, *face).words("uv", true, uv, m).block("x", true, x).block("y", false, y);
+            "project"
+        }
+        Stage::Factor { inv, inv_e, d, rho, m_e, rough, n_len, f } => {
+            v.word("inv", true, *inv, m - 1).exponent("inv_e", true, inv_e.get());
+            v.block("d0", true, &d[0]).block("d1", true, &d[1]).block("rho", true, rho);
+            v.block("me0", true, &m_e[0]).block("me1", true, &m_e[1]).block("rough", true, rough);
+            v.word("n_len", true, *n_len, m - 1).block("f", false, f);
+            "factor"
+        }
+        Stage::Eigen { f, eigen, flags } => {
+            v.block("f", true, f).block("k", false, &eigen.k);
+            v.block("l1sq", false, &eigen.lambda1_sq).block("l2sq", false, &eigen.lambda2_sq);
+            v.words("major", false, &eigen.major, m).flags(*flags);
+            bin = (!eigen.pair.is_zero()).then(|| table_entry::<F, T>(eigen.pair.m[0], eigen.pair.m[1]));
+            "eigen"
+        }
+        Stage::Assembly { l1sq, l2sq, major, fs, aniso, out, flags } => {
+            v.block("l1sq", true, l1sq).block("l2sq", true, l2sq).words("major", true, major, m);
+            v.count("fs", true, 5, *fs).count("ma", true, 5, *aniso).block("axes", false, &out.axes);
+            v.count("probes_log2", false, 5, out.probes_log2).word("lod", false, out.lod, p);
+            v.words("step", false, &out.step, p).flags(*flags);
+            "assembly"
+        }
+    };
+    (name, v, bin)
 }
 
 /// Every stage vector of one fragment, and its unit vector.
-fn fragment_vectors<S: RawWord, E: Effects, const T: usize>(raw: &Fragment<S>, ex: &mut Export) -> Result<(), String> {
-    let t = trace::<S, E, Table<T>>(raw);
-    let f = t.input;
-    let fp = t.footprint;
-    // The unit, end to end.
+fn fragment_vectors<F: RawWord, E: Effects, const T: usize>(
+    f: &pipeline::Fragment<F>,
+    ex: &mut Export,
+) -> Result<(), String> {
+    let mut rec = Recorder::<T> { export: ex, bin: None, error: None };
+    let fp = pipeline::trace::<F, E, Table<T>, _>(f, &mut rec);
+    let (bin, error) = (rec.bin, rec.error);
+    if let Some(e) = error {
+        return Err(e);
+    }
+    if fp != pipeline::footprint::<F, E, Table<T>>(f) {
+        return Err("internal: the traced footprint differs from the untraced one".into());
+    }
+    let (m, p) = (m_frac::<F>(), p_frac::<F>());
     let mut u = Vector::default();
-    for (name, b) in [("v", &raw.v), ("dv_dx", &raw.dv_dx), ("dv_dy", &raw.dv_dy), ("n", &raw.n)] {
+    for (name, b) in [("v", &f.v), ("dv_dx", &f.dv_dx), ("dv_dy", &f.dv_dy), ("n", &f.n)] {
         u.block(name, true, b);
     }
-    for (name, b) in [("dn_dx", &raw.dn_dx), ("dn_dy", &raw.dn_dy), ("h", &raw.h)] {
+    for (name, b) in [("dn_dx", &f.dn_dx), ("dn_dy", &f.dn_dy), ("h", &f.h)] {
         u.block(name, true, b);
     }
-    u.block("b", true, &raw.b).block("rough", true, &raw.rough).rotation(&raw.rotation);
-    u.count("face_size_log2", true, 32, raw.face_size_log2).count("max_aniso_log2", true, 32, raw.max_aniso_log2);
-    u.block("rho", true, &raw.pixel_radius);
-    u.face("face", false, fp.face).plain("u", false, fp.uv[0]).plain("v", false, fp.uv[1]);
-    u.block("k", false, &fp.k).block("axes", false, &fp.axes);
-    u.plain("major0", false, fp.major[0]).plain("major1", false, fp.major[1]);
-    u.count("probes_log2", false, 5, fp.assembly.probes_log2).plain("lod", false, fp.assembly.lod);
-    u.plain("step0", false, fp.assembly.step[0]).plain("step1", false, fp.assembly.step[1]).flags(fp.flags);
+    u.block("b", true, &f.b).block("rough", true, &f.rough).words("a", true, f.rotation.as_flattened(), m);
+    u.count("face_size_log2", true, 32, f.face_size_log2).count("max_aniso_log2", true, 32, f.max_aniso_log2);
+    u.block("rho", true, &f.pixel_radius);
+    u.face("face", false, fp.face).words("uv", false, &fp.uv, m).block("k", false, &fp.k);
+    u.block("axes", false, &fp.axes).words("major", false, &fp.major, m);
+    u.count("probes_log2", false, 5, fp.probes_log2).word("lod", false, fp.lod, p);
+    u.words("step", false, &fp.step, p).flags(fp.flags);
     let degenerate = fp.flags.contains(Flags::DEGENERATE);
-    ex.add("unit", &u, if degenerate { None } else { table_bin::<S, T>(&fp.k) })?;
-
-    // Input blocks.
-    let mut inputs = vec![(&raw.v, &f.v), (&raw.dv_dx, &f.dv_dx), (&raw.dv_dy, &f.dv_dy), (&raw.n, &f.n)];
-    if E::CURVATURE {
-        inputs.extend([(&raw.dn_dx, &f.dn_dx), (&raw.dn_dy, &f.dn_dy)]);
-    }
-    if E::BUMP {
-        inputs.extend([(&raw.h, &f.h), (&raw.rough, &f.rough)]);
-    }
-    for (x, traced) in inputs {
-        let y = x.normalised();
-        same("renormalise", &y, traced)?;
-        ex.add("renormalise", Vector::default().block("x", true, x).block("y", false, &y).flags(Flags::NONE), None)?;
-    }
-    if f.n.is_zero() {
-        return Ok(());
-    }
-    // Steps 1-2.
-    let mut n = f.n;
-    let fr = if E::BUMP {
-        let mut fl = Flags::NONE;
-        let fr = frame::local_frame(&f.n, &f.h, &mut fl);
-        same("frame", &Some(fr), &t.frame)?;
-        let mut v = Vector::default();
-        v.block("n", true, &f.n).block("h", true, &f.h);
-        ex.add(
-            "frame",
-            v.block("e1", false, &fr.e1).block("e2", false, &fr.e2).block("n_len", false, &fr.n_len).flags(fl),
-            None,
-        )?;
-        let mut fl = Flags::NONE;
-        n = normal::perturbed_normal(&f.n, &fr, &f.b, &mut fl);
-        let mut v = Vector::default();
-        v.block("n", true, &f.n).block("e1", true, &fr.e1).block("e2", true, &fr.e2).block("n_len", true, &fr.n_len);
-        ex.add("normal", v.block("b", true, &f.b).block("n_mod", false, &n).flags(fl), None)?;
-        Some(fr)
-    } else {
-        None
-    };
-    same("normal", &n, &t.normal)?;
-    // Steps 3-4, 7.
-    let mut fl = Flags::NONE;
-    let refl = reflect::reflect(&f.v, &n, &mut fl);
-    same("reflect", &refl, &t.reflection)?;
-    let Reflection { ray, n_dot_n, v_dot_n } = refl;
-    let mut v = Vector::default();
-    v.block("v", true, &f.v).block("n", true, &n).block("ray", false, &ray);
-    ex.add("reflect", v.block("n_dot_n", false, &n_dot_n).block("v_dot_n", false, &v_dot_n).flags(fl), None)?;
-    if ray.is_zero() {
-        return Ok(());
-    }
-    let mut dr = [Block::ZERO; 2];
-    for (i, (dv, dn)) in [(&f.dv_dx, &f.dn_dx), (&f.dv_dy, &f.dn_dy)].into_iter().enumerate() {
-        let mut fl = Flags::NONE;
-        dr[i] = reflect::reflected_derivative::<S, E>(&f.v, dv, &n, dn, &refl, &mut fl);
-        let mut v = Vector::default();
-        v.block("v", true, &f.v).block("dv", true, dv).block("n", true, &n).block("dn", true, dn);
-        v.block("n_dot_n", true, &n_dot_n).block("v_dot_n", true, &v_dot_n);
-        ex.add("derivative", v.block("dr", false, &dr[i]).flags(fl), None)?;
-    }
-    let mut bump = fr.map(|fr| [fr.e1, fr.e2]);
-    if let Some(ws) = bump.as_mut() {
-        for w in ws.iter_mut() {
-            let mut fl = Flags::NONE;
-            let out = reflect::bump_derivative(&f.v, &n, w, &refl, &mut fl);
-            let mut v = Vector::default();
-            v.block("v", true, &f.v).block("n", true, &n).block("w", true, w).block("v_dot_n", true, &v_dot_n);
-            ex.add("bump_derivative", v.block("dr", false, &out).flags(fl), None)?;
-            *w = out;
-        }
-    }
-    let mut ray = ray;
-    if E::ROTATION {
-        let mut rotate = |x: &mut Block<S, 3>| {
-            let mut fl = Flags::NONE;
-            let y = reflect::rotate(&f.rotation, x, &mut fl);
-            let mut v = Vector::default();
-            v.rotation(&f.rotation).block("x", true, x).block("y", false, &y).flags(fl);
-            let result = ex.add("rotate", &v, None);
-            *x = y;
-            result
-        };
-        rotate(&mut ray)?;
-        for x in dr.iter_mut().chain(bump.iter_mut().flatten()) {
-            rotate(x)?;
-        }
-    }
-    same("rotate", &ray, &t.ray)?;
-    same("derivative", &dr, &t.ray_derivatives)?;
-    same("bump_derivative", &bump, &t.bump_derivatives)?;
-    // Step 5.
-    let mut fl = Flags::NONE;
-    let sample = cube::select_face(&ray, &mut fl);
-    same("face", &sample, &t.face)?;
-    let mut v = Vector::default();
-    v.block("ray", true, &ray).face("face", false, sample.face).plain("u", false, sample.uv[0]);
-    ex.add("face", v.plain("v", false, sample.uv[1]).block("inv_major", false, &sample.inv_major).flags(fl), None)?;
-    let mut project = |x: &Block<S, 3>| -> Result<Block<S, 2>, String> {
-        let mut fl = Flags::NONE;
-        let jac = cube::face_jacobian(&sample, &mut fl);
-        let y = cube::project(&jac, x, &mut fl);
-        let mut v = Vector::default();
-        v.face("face", true, sample.face).plain("u", true, sample.uv[0]).plain("v", true, sample.uv[1]);
-        v.block("inv_major", true, &sample.inv_major).block("x", true, x);
-        ex.add("project", v.block("y", false, &y).flags(fl), None)?;
-        Ok(y)
-    };
-    let d = [project(&dr[0])?, project(&dr[1])?];
-    same("project", &d, &t.d)?;
-    let m_e = match bump {
-        Some([a, b]) => Some([project(&a)?, project(&b)?]),
-        None => None,
-    };
-    // Steps 6-8.
-    let mut fl = Flags::NONE;
-    let n_len = fr.map_or(Block::ZERO, |fr| fr.n_len);
-    let columns = m_e.map(|m_e| BumpColumns {
-        m_e,
-        rough: math::normalise(core::array::from_fn(|i| math::product_of(&n_len, 0, &f.rough, i)), &mut fl),
-    });
-    let factor = covariance::footprint_factor(&d, &f.pixel_radius, columns.as_ref(), &mut fl);
-    same("factor", &factor, &t.factor)?;
-    let me = m_e.unwrap_or([Block::ZERO; 2]);
-    let mut v = Vector::default();
-    v.block("d0", true, &d[0]).block("d1", true, &d[1]).block("rho", true, &f.pixel_radius);
-    v.block("me0", true, &me[0]).block("me1", true, &me[1]).block("n_len", true, &n_len);
-    let rough = if E::BUMP { f.rough } else { Block::ZERO };
-    ex.add("factor", v.block("rough", true, &rough).block("f", false, &factor).flags(fl), None)?;
-    let mut fl = Flags::NONE;
-    let k12 = covariance::k12(&factor, &mut fl);
-    let k = if E::BUMP {
-        covariance::covariance(&k12, &covariance::k3(&factor, &mut fl), &mut fl)
-    } else {
-        math::normalise(k12, &mut fl)
-    };
-    same("covariance", &k, &fp.k)?;
-    ex.add("covariance", Vector::default().block("f", true, &factor).block("k", false, &k).flags(fl), None)?;
-    let mut fl = Flags::NONE;
-    let det = covariance::determinant(&factor, &mut fl);
-    same("determinant", &det, &t.det)?;
-    ex.add("determinant", Vector::default().block("f", true, &factor).block("det", false, &det).flags(fl), None)?;
-    // Steps 9-10.
-    let mut fl = Flags::NONE;
-    let eig: Eigen<S> = eigen::eigen::<S, Table<T>>(&k, &det, &mut fl);
-    let axes = eigen::semi_axes(&eig, &mut fl);
-    same("eigen", &eig, &t.eigen)?;
-    same("eigen", &axes, &fp.axes)?;
-    let mut v = Vector::default();
-    v.block("k", true, &k).block("det", true, &det).block("l1sq", false, &eig.lambda1_sq);
-    v.block("l2sq", false, &eig.lambda2_sq).plain("major0", false, eig.major[0]).plain("major1", false, eig.major[1]);
-    ex.add("eigen", v.block("axes", false, &axes).flags(fl), table_bin::<S, T>(&k))?;
-    let mut fl = Flags::NONE;
-    let asm = assembly::assemble(&axes, &eig.major, f.face_size_log2, f.max_aniso_log2, &mut fl);
-    same("assembly", &asm, &fp.assembly)?;
-    let mut v = Vector::default();
-    v.block("axes", true, &axes).plain("major0", true, eig.major[0]).plain("major1", true, eig.major[1]);
-    v.count("fs", true, 5, f.face_size_log2).count("ma", true, 5, f.max_aniso_log2);
-    v.count("probes_log2", false, 5, asm.probes_log2).plain("lod", false, asm.lod);
-    ex.add("assembly", v.plain("step0", false, asm.step[0]).plain("step1", false, asm.step[1]).flags(fl), None)?;
-    Ok(())
+    ex.add("unit", &u, if degenerate { None } else { bin })
 }
 
 /// The reachable flags, faces and table bins of the unit file with fewer than `min` vectors.
@@ -734,10 +654,10 @@ fn git_revision() -> String {
     }
 }
 
-/// The table's constants as Q62 integers and as raw words of the format.
-fn table_constants<S: RawWord, const T: usize>() -> Value {
+/// The table's constants as Q62 integers and as raw words @M.
+fn table_constants<F: RawWord, const T: usize>() -> Value {
     let c = TableConstants::<T>::VALUES;
-    let raw = |q: &[i64]| q.iter().map(|x| S::from_q62(*x).raw()).collect::<Vec<_>>();
+    let raw = |q: &[i64]| q.iter().map(|x| F::constant(*x, m_frac::<F>()).raw() as i64).collect::<Vec<_>>();
     let splits = T - 1;
     json!({
         "entries": T,
@@ -747,17 +667,17 @@ fn table_constants<S: RawWord, const T: usize>() -> Value {
     })
 }
 
-fn table_constants_in<S: RawWord>(t: usize) -> Value {
+fn table_constants_in<F: RawWord>(t: usize) -> Value {
     match t {
-        16 => table_constants::<S, 16>(),
-        32 => table_constants::<S, 32>(),
-        64 => table_constants::<S, 64>(),
-        _ => table_constants::<S, 10>(),
+        16 => table_constants::<F, 16>(),
+        32 => table_constants::<F, 32>(),
+        64 => table_constants::<F, 64>(),
+        _ => table_constants::<F, 10>(),
     }
 }
 
 fn write(exported: &Exported, opts: &Options, effects: EffectSet, origin: &Value) -> Result<(), String> {
-    let Exported { export: ex, word_bits, frac, constants } = exported;
+    let Exported { export: ex, word_bits, points: [m, t, p], constants } = exported;
     let out = &opts.out;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let revision = git_revision();
@@ -765,7 +685,7 @@ fn write(exported: &Exported, opts: &Options, effects: EffectSet, origin: &Value
     for (stage, file) in &ex.stages {
         let names: Vec<&str> = file.fields.iter().map(|f| f.name.as_str()).collect();
         let mut text = format!(
-            "// footprint vectors: stage {stage}, format {} (WB {word_bits}, F {frac}), table {}, {} vectors\n\
+            "// footprint vectors: stage {stage}, format {} (WB {word_bits}, M {m}), table {}, {} vectors\n\
              // git {revision}; fields (inputs, then outputs): {}\n",
             opts.format.name(),
             opts.table,
@@ -786,7 +706,7 @@ fn write(exported: &Exported, opts: &Options, effects: EffectSet, origin: &Value
             "file": name,
             "vectors": file.count,
             "fields_per_vector": file.fields.len(),
-            "fields": file.fields.iter().map(|f| f.manifest(*frac)).collect::<Vec<_>>(),
+            "fields": file.fields.iter().map(Field::manifest).collect::<Vec<_>>(),
             "flags": flags,
             "saturated": file.flags[0],
             "faces": if has_faces { json!(faces) } else { Value::Null },
@@ -797,8 +717,12 @@ fn write(exported: &Exported, opts: &Options, effects: EffectSet, origin: &Value
         "generator": "footprint vectors",
         "git_revision": revision,
         "format": opts.format.name(),
+        "pipeline": "mixed (decision 39)",
         "word_bits": word_bits,
-        "frac_bits": frac,
+        "accumulator_bits": 2 * word_bits,
+        "mantissa_frac": m,
+        "wide_frac": t,
+        "plain_frac": p,
         "exponent_bits": EXP_BITS,
         "table": constants,
         "effects": effects.names().collect::<Vec<_>>(),
@@ -815,10 +739,10 @@ fn write(exported: &Exported, opts: &Options, effects: EffectSet, origin: &Value
 
 /// The vectors of one fragment by stage, for `footprint eval --trace`: per stage, each
 /// vector's fields as `{"hex": raw bits, "value": decoded}` (a mantissa decoded with its
-/// block's exponent, a plain value in the format's units, an exponent or code as is).
-pub fn trace_fragment(f: &FragmentF64, effects: EffectSet, format: Format, table: usize) -> Result<Value, String> {
+/// block's exponent, a word at its point, an exponent or code as is).
+pub fn trace_fragment(f: &FragmentF64, effects: EffectSet, format: MixedFormat, table: usize) -> Result<Value, String> {
     let frags = [completed(*f, effects)];
-    let Exported { export: ex, frac, .. } = export_format(&frags, effects, table, format)?;
+    let Exported { export: ex, .. } = export_format(&frags, effects, table, format)?;
     if let Some(e) = ex.unrepresentable.first() {
         return Err(e.clone());
     }
@@ -839,14 +763,16 @@ pub fn trace_fragment(f: &FragmentF64, effects: EffectSet, format: Format, table
                         let x = decode(words[i], field.width);
                         let value = match field.kind {
                             Kind::Mantissa => {
-                                // The block's exponent is the next exponent field.
+                                // The block's exponent is the next exponent field (none: a
+                                // stage that reads only the mantissas).
                                 let exp = file.fields[i..]
                                     .iter()
                                     .position(|g| g.kind == Kind::Exponent)
+                                    .filter(|j| file.fields[i + j].name.starts_with(field.name.split('.').next().unwrap_or("")))
                                     .map_or(0, |j| decode(words[i + j], EXP_BITS));
-                                json!(x as f64 * 2f64.powi(exp as i32 - frac as i32))
+                                json!(x as f64 * 2f64.powi(exp as i32 - field.point))
                             }
-                            Kind::Plain => json!(x as f64 * 2f64.powi(-(frac as i32))),
+                            Kind::Word => json!(x as f64 * 2f64.powi(-field.point)),
                             Kind::Flags => json!(Flags(x as u16).names().collect::<Vec<_>>()),
                             Kind::Face => json!(Face::from_code(x as u8).map_or("?", Face::name)),
                             Kind::Exponent | Kind::Count => json!(x),

@@ -31,75 +31,74 @@ fn manifest(out: &Path) -> Value {
 }
 
 fn block(name: &str, n: usize) -> Vec<String> {
-    let mut v: Vec<String> =
-        if n == 1 { vec![format!("{name}.m")] } else { (0..n).map(|i| format!("{name}.m{i}")).collect() };
+    let mut v = mantissas(name, n);
     v.push(format!("{name}.e"));
     v
 }
 
-fn words(names: &[&str]) -> Vec<String> {
+fn mantissas(name: &str, n: usize) -> Vec<String> {
+    if n == 1 {
+        vec![format!("{name}.m")]
+    } else {
+        (0..n).map(|i| format!("{name}.m{i}")).collect()
+    }
+}
+
+fn words(name: &str, n: usize) -> Vec<String> {
+    (0..n).map(|i| format!("{name}.{i}")).collect()
+}
+
+fn names(names: &[&str]) -> Vec<String> {
     names.iter().map(|s| s.to_string()).collect()
 }
 
 /// The field list of each stage, written from hdl-tests/INTERFACE.md.
 fn interface(stage: &str) -> Vec<String> {
-    let rotation: Vec<String> = (0..3).flat_map(|r| (0..3).map(move |c| format!("a{r}{c}"))).collect();
+    let flags = names(&["flags"]);
     let parts: Vec<Vec<String>> = match stage {
-        "renormalise" => vec![block("x", 3), block("y", 3)],
-        "frame" => vec![block("n", 3), block("h", 3), block("e1", 3), block("e2", 3), block("n_len", 1)],
-        "normal" => {
-            vec![block("n", 3), block("e1", 3), block("e2", 3), block("n_len", 1), block("b", 2), block("n_mod", 3)]
+        "frame" => vec![mantissas("n", 3), mantissas("h", 3), words("e1", 3), words("e2", 3), names(&["n_len"]), flags],
+        "normal" => vec![mantissas("n", 3), words("e1", 3), words("e2", 3), names(&["n_len"]), block("b", 2), block("n_mod", 3)],
+        "reflect" => vec![mantissas("v", 3), block("n", 3), block("ray", 3), names(&["nn", "vn"]), flags],
+        "derivative" => {
+            vec![mantissas("v", 3), block("dv", 3), block("n", 3), block("dn", 3), names(&["nn", "vn"]), block("dr", 3)]
         }
-        "reflect" => vec![block("v", 3), block("n", 3), block("ray", 3), block("n_dot_n", 1), block("v_dot_n", 1)],
-        "derivative" => vec![
-            block("v", 3),
-            block("dv", 3),
-            block("n", 3),
-            block("dn", 3),
-            block("n_dot_n", 1),
-            block("v_dot_n", 1),
-            block("dr", 3),
-        ],
-        "bump_derivative" => vec![block("v", 3), block("n", 3), block("w", 3), block("v_dot_n", 1), block("dr", 3)],
-        "rotate" => vec![rotation, block("x", 3), block("y", 3)],
-        "face" => vec![block("ray", 3), words(&["face", "u", "v"]), block("inv_major", 1)],
-        "project" => vec![words(&["face", "u", "v"]), block("inv_major", 1), block("x", 3), block("y", 2)],
+        "bump_derivative" => vec![mantissas("v", 3), block("n", 3), words("w", 3), names(&["vn"]), block("dr", 3)],
+        "rotate" => vec![words("a", 9), block("x", 3), block("y", 3)],
+        "face" => vec![block("ray", 3), names(&["face"]), words("uv", 2), names(&["inv", "inv_e"]), flags],
+        "project" => vec![names(&["face"]), words("uv", 2), block("x", 3), block("y", 2)],
         "factor" => vec![
+            names(&["inv", "inv_e"]),
             block("d0", 2),
             block("d1", 2),
             block("rho", 1),
             block("me0", 2),
             block("me1", 2),
-            block("n_len", 1),
             block("rough", 3),
+            names(&["n_len"]),
             block("f", 8),
         ],
-        "covariance" => vec![block("f", 8), block("k", 3)],
-        "determinant" => vec![block("f", 8), block("det", 1)],
-        "eigen" => vec![
-            block("k", 3),
-            block("det", 1),
+        "eigen" => vec![block("f", 8), block("k", 3), block("l1sq", 1), block("l2sq", 1), words("major", 2), flags],
+        "assembly" => vec![
             block("l1sq", 1),
             block("l2sq", 1),
-            words(&["major0", "major1"]),
+            words("major", 2),
+            names(&["fs", "ma"]),
             block("axes", 2),
+            names(&["probes_log2", "lod"]),
+            words("step", 2),
+            flags,
         ],
-        "assembly" => {
-            vec![block("axes", 2), words(&["major0", "major1", "fs", "ma", "probes_log2", "lod", "step0", "step1"])]
-        }
         "unit" => {
             let mut inputs: Vec<Vec<String>> =
                 ["v", "dv_dx", "dv_dy", "n", "dn_dx", "dn_dy", "h"].iter().map(|n| block(n, 3)).collect();
-            inputs.extend([block("b", 2), block("rough", 3), rotation, words(&["face_size_log2", "max_aniso_log2"])]);
-            inputs.extend([block("rho", 1), words(&["face", "u", "v"]), block("k", 3), block("axes", 2)]);
-            inputs.push(words(&["major0", "major1", "probes_log2", "lod", "step0", "step1"]));
+            inputs.extend([block("b", 2), block("rough", 3), words("a", 9), names(&["face_size_log2", "max_aniso_log2"])]);
+            inputs.extend([block("rho", 1), names(&["face"]), words("uv", 2), block("k", 3), block("axes", 2)]);
+            inputs.extend([words("major", 2), names(&["probes_log2", "lod"]), words("step", 2), flags]);
             inputs
         }
         other => panic!("stage {other} is not in INTERFACE.md"),
     };
-    let mut fields: Vec<String> = parts.concat();
-    fields.push("flags".into());
-    fields
+    parts.concat()
 }
 
 #[test]
@@ -107,16 +106,15 @@ fn files_follow_the_interface() {
     let (code, err, out) = vectors("interface", &["--random", "300", "--seed", "3", "--hard"]);
     assert_eq!(code, 0, "{err}");
     let m = manifest(&out);
+    assert_eq!(m["format"], "fx32", "the default fixed format");
     assert_eq!(m["word_bits"], 32);
-    assert_eq!(m["frac_bits"], 16);
+    assert_eq!(m["mantissa_frac"], 30);
     let files = m["files"].as_array().unwrap();
     let stages: Vec<&str> = files.iter().map(|f| f["stage"].as_str().unwrap()).collect();
     let mut all = vec![
         "assembly",
         "bump_derivative",
-        "covariance",
         "derivative",
-        "determinant",
         "eigen",
         "face",
         "factor",
@@ -124,7 +122,6 @@ fn files_follow_the_interface() {
         "normal",
         "project",
         "reflect",
-        "renormalise",
         "rotate",
         "unit",
     ];
@@ -156,12 +153,12 @@ fn files_follow_the_interface() {
     assert_eq!(count("rotate"), 5 * count("face"));
 }
 
-/// Reflect vectors whose ray is zero (flag bit 1): no derivative follows them.
+/// Reflect vectors whose ray is zero (fields 7-9, ray.m0-2): no derivative follows them.
 fn degenerate_reflections(out: &Path) -> u64 {
     let text = std::fs::read_to_string(out.join("reflect.hex")).unwrap();
     text.lines()
         .filter(|l| !l.starts_with("//"))
-        .filter(|l| u32::from_str_radix(l.rsplit(' ').next().unwrap(), 16).unwrap() & 2 != 0)
+        .filter(|l| l.split(' ').skip(7).take(3).all(|w| u64::from_str_radix(w, 16).unwrap() == 0))
         .count() as u64
 }
 
@@ -171,9 +168,7 @@ fn the_effect_set_decides_the_stages() {
     assert_eq!(code, 0, "{err}");
     let m = manifest(&out);
     let stages: Vec<&str> = m["files"].as_array().unwrap().iter().map(|f| f["stage"].as_str().unwrap()).collect();
-    let want = ["assembly", "covariance", "derivative", "determinant", "eigen", "face", "factor", "project", "reflect"];
-    let mut want: Vec<&str> = want.iter().copied().chain(["renormalise", "unit"]).collect();
-    want.sort();
+    let want = ["assembly", "derivative", "eigen", "face", "factor", "project", "reflect", "unit"];
     assert_eq!(stages, want);
     assert_eq!(m["effects"], serde_json::json!(["aperture"]));
     // A scene brings its own set: the flat mirror is aperture only, the water has bump.
@@ -202,18 +197,22 @@ fn coverage_is_counted_and_required() {
     assert!(!out.exists());
 }
 
+/// Today's fixed-format names export their mixed successors (decision 39).
 #[test]
-fn unrepresentable_fragments_are_reported_not_wrapped() {
-    // I1F15 has no 1.0: an identity or permutation rotation (the steered edge cases) saturates.
-    let (code, err, out) = vectors("i1f15", &["--random", "40", "--format", "i1f15"]);
-    assert_eq!(code, 0, "{err}");
-    let m = manifest(&out);
-    let skipped = m["unrepresentable"].as_array().unwrap();
-    assert!(!skipped.is_empty());
-    assert!(skipped[0].as_str().unwrap().contains("saturates in i1f15"), "{skipped:?}");
-    assert_eq!(m["fragments"].as_u64().unwrap() + skipped.len() as u64, 40);
-    let unit = m["files"].as_array().unwrap().iter().find(|f| f["stage"] == "unit").unwrap();
-    assert_eq!(unit["vectors"], m["fragments"]);
+fn todays_names_are_aliases_of_their_successors() {
+    for (old, new) in [("i1f15", "fx16"), ("i4f12", "fx16"), ("i8f24", "fx32"), ("i16f16", "fx32"), ("i32f32", "fx64")] {
+        let (code, err, a) = vectors(&format!("alias-{old}"), &["--random", "40", "--format", old]);
+        assert_eq!(code, 0, "{err}");
+        let (code, err, b) = vectors(&format!("alias-{new}-{old}"), &["--random", "40", "--format", new]);
+        assert_eq!(code, 0, "{err}");
+        assert_eq!(manifest(&a)["format"], new, "{old}");
+        let body = |d: &Path| {
+            let text = std::fs::read_to_string(d.join("unit.hex")).unwrap();
+            text.lines().filter(|l| !l.starts_with("//")).collect::<Vec<_>>().join("\n")
+        };
+        assert_eq!(body(&a), body(&b), "{old} is {new}");
+        assert!(manifest(&a)["unrepresentable"].as_array().unwrap().is_empty(), "every finite input converts");
+    }
 }
 
 #[test]
@@ -243,10 +242,12 @@ fn bad_flags_are_errors_and_write_nothing() {
     }
 }
 
-/// `eval --trace` on v = (0, 0, -1), n = (0, 0, 1) in I16F16, by hand: n renormalises to
-/// 0.5 * 2^1 (raw 0x8000, exponent 1), v to -1 * 2^0 (raw 0xffff0000: a negative leading
-/// entry lies in [-1, -1/2), decision 36); n.n = 0.25 * 2^2 = 0.5 * 2^1; v.n = -0.5 * 2^1 =
-/// -1 * 2^0; v_r = v (n.n) - 2 n (v.n) = (0, 0, 1) = 0.5 * 2^1.
+/// `eval --trace` on v = (0, 0, -1), n = (0, 0, 1) in I16F16 (traced in its successor
+/// fx32: M = 30), by hand: n converts to 0.5 * 2^1 (raw 0x20000000) and reaches the stage
+/// with exponent 0 (a group's base exponent drops out), v to -1 * 2^0 (raw 0xc0000000: a
+/// negative leading entry normalises to -1); n.n = 0.25 and v.n = -0.5 of the mantissas @28
+/// (0x04000000, 0xf8000000); v_r = v (n.n) - 2 n (v.n) = (0, 0, 0.25) with exponent
+/// 2 e_n = 0, normalised to 0.5 * 2^-1.
 #[test]
 fn trace_prints_hand_checked_stage_values() {
     let mut child = Command::new(env!("CARGO_BIN_EXE_footprint"))
@@ -260,19 +261,18 @@ fn trace_prints_hand_checked_stage_values() {
     let o = child.wait_with_output().unwrap();
     assert!(o.status.success());
     let t: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(t["format"], "fx32");
     let r = &t["stages"]["reflect"][0];
     let hex = |k: &str| r[k]["hex"].as_str().unwrap().to_string();
-    assert_eq!(hex("n.m2"), "00008000");
-    assert_eq!(hex("n.e"), "00000001");
-    assert_eq!(hex("v.m2"), "ffff0000");
-    assert_eq!(hex("v.e"), "00000000");
-    assert_eq!(hex("n_dot_n.m"), "00008000");
-    assert_eq!(hex("n_dot_n.e"), "00000001");
-    assert_eq!(hex("v_dot_n.m"), "ffff0000");
-    assert_eq!(hex("v_dot_n.e"), "00000000");
-    assert_eq!(hex("ray.m2"), "00008000");
-    assert_eq!(hex("ray.e"), "00000001");
-    assert_eq!(r["ray.m2"]["value"], 1.0);
+    assert_eq!(hex("n.m2"), "20000000");
+    assert_eq!(hex("n.e"), "00000000");
+    assert_eq!(hex("v.m2"), "c0000000");
+    assert_eq!(hex("nn"), "04000000");
+    assert_eq!(hex("vn"), "f8000000");
+    assert_eq!(r["vn"]["value"], -0.5);
+    assert_eq!(hex("ray.m2"), "20000000");
+    assert_eq!(hex("ray.e"), "ffffffff");
+    assert_eq!(r["ray.m2"]["value"], 0.25);
     assert_eq!(r["flags"]["value"], serde_json::json!([]));
     // The head-on view of a flat mirror is isotropic.
     assert_eq!(t["stages"]["eigen"][0]["flags"]["value"], serde_json::json!(["isotropic"]));
