@@ -1,102 +1,100 @@
-/* verilator lint_off PINCONNECTEMPTY */  // a comparison connects only the outputs it uses
-// assembly::assemble (core/src/assembly.rs): texels (L = axes 2^(fs-1)), probe_count_log2
-// (the smallest k <= ma with max(L2, 1) 2^k >= max(L1, 1), else ma and aniso_clamped),
-// level_of_detail (log2 max(L2, L1 / 2^ma): 0 at or under one texel, clamped to fs with
-// lod_clamped) and the probe step (lambda1 / 2^probes_log2) r1, rounded to plain values.
-module fp_assembly #(parameter WB = 32, F = 16) (
-    input  [2*WB-1:0] axes_m,
-    input  [31:0]     axes_e,
-    input  [WB-1:0]   major0,
-    input  [WB-1:0]   major1,
-    input  [4:0]      fs,           // face_size_log2
-    input  [4:0]      ma,           // max_aniso_log2
+// pipeline::assembly: the semi-axes lambda_i = wide::sqrt(lambda_i^2), as one block (the
+// axes output), and pipeline::assemble (step 10) of them: N = 2^probes_log2 the smallest
+// power of two p <= max_aniso with p max(L2, 1) >= max(L1, 1) (aniso_clamped when none),
+// lod = log2 max(L2, L1 / max_aniso) (0 up to one texel, by Num::log2_mantissa; lod_clamped
+// at log2 face size), step = (lambda1 / N) r1 @P (pipeline::plain: floor, saturated beyond
+// 32); L = lambda face_size / 2.
+module fp_assembly #(parameter WB = 32) (
+    input  [WB-1:0]   l1sq_m,
+    input  [31:0]     l1sq_e,
+    input  [WB-1:0]   l2sq_m,
+    input  [31:0]     l2sq_e,
+    input  [2*WB-1:0] major,
+    input  [4:0]      fs,
+    input  [4:0]      ma,
+    output [2*WB-1:0] axes_m,
+    output [31:0]     axes_e,
     output [4:0]      probes_log2,
     output [WB-1:0]   lod,
-    output [WB-1:0]   step0,
-    output [WB-1:0]   step1,
+    output [2*WB-1:0] step,
     output [8:0]      flags
 );
-    localparam W = 2 * WB + 4;
-    `include "bfp_functions.vh"
-    localparam [WB-1:0] ONE_M = int_real_m(1);  // math::int_real(1)
-    localparam [31:0]   ONE_E = int_real_e(1);
+    `include "mx_functions.vh"
+    localparam LOD_BITS = (P < 12) ? P : 12;  // pipeline::lod_bits
 
-    wire [WB-1:0] m0 = axes_m[0 +: WB];
-    wire [WB-1:0] m1 = axes_m[WB +: WB];
-
-    // ---- texels: both axes at exponent axes_e + fs - 1 ----
-    wire [31:0] l_e = exp_add(axes_e, {27'b0, fs} - 32'd1);
-
-    // ---- probe_count_log2 ----
-    wire l1_lt, l2_lt;  // L < 1: max_real takes 1
-    bfp_cmp #(.WB(WB), .F(F)) max_l1 (
-        .a_wide(widen(m0)), .a_exp(l_e), .b_wide(widen(ONE_M)), .b_exp(ONE_E), .lt(l1_lt), .eq(), .gt());
-    bfp_cmp #(.WB(WB), .F(F)) max_l2 (
-        .a_wide(widen(m1)), .a_exp(l_e), .b_wide(widen(ONE_M)), .b_exp(ONE_E), .lt(l2_lt), .eq(), .gt());
-    wire [WB-1:0] c1_m = l1_lt ? ONE_M : m0;
-    wire [31:0]   c1_e = l1_lt ? ONE_E : l_e;
-    wire [WB-1:0] c2_m = l2_lt ? ONE_M : m1;
-    wire [31:0]   c2_e = l2_lt ? ONE_E : l_e;
-    wire [31:0]   below;  // bit k: max(L2, 1) 2^k < max(L1, 1)
-    genvar k;
-    generate
-        for (k = 0; k < 32; k = k + 1) begin : probe
-            bfp_cmp #(.WB(WB), .F(F)) cmp (
-                .a_wide(widen(c2_m)), .a_exp(exp_add(c2_e, k)), .b_wide(widen(c1_m)), .b_exp(c1_e),
-                .lt(below[k]), .eq(), .gt());
-        end
-    endgenerate
-    reg [4:0] n_log2;
-    reg       found;
-    integer   i;
-    always @* begin
-        n_log2 = ma;
-        found = 1'b0;
-        for (i = 0; i < 32; i = i + 1)
-            if (!found && i <= ma && !below[i]) begin
-                n_log2 = i[4:0];
-                found = 1'b1;
+    // Num::log2_mantissa(m, LOD_BITS, P): the squaring recurrence on y = 2m.
+    function [WB-1:0] log2_mantissa;
+        input [WB-1:0] m;
+        reg [A-1:0] y, t, out;
+        integer b;
+        begin
+            y = widen(m);
+            out = -(sext32(1) << P);
+            for (b = 1; b <= LOD_BITS; b = b + 1) begin
+                t = (y * y) >> (M - 1);
+                if (t >= (sext32(1) << M)) begin
+                    y = t >> 1;
+                    out = out + (sext32(1) << (P - b));
+                end else begin
+                    y = t;
+                end
             end
-    end
-    assign probes_log2 = n_log2;
+            log2_mantissa = out[WB-1:0];
+        end
+    endfunction
 
-    // ---- level_of_detail ----
-    wire [31:0]   major_e = exp_sub(l_e, {27'b0, ma});
-    wire          minor_lt;
-    bfp_cmp #(.WB(WB), .F(F)) max_arg (
-        .a_wide(widen(m1)), .a_exp(l_e), .b_wide(widen(m0)), .b_exp(major_e), .lt(minor_lt), .eq(), .gt());
-    wire [WB-1:0] arg_m;
-    wire [31:0]   arg_e;
-    bfp_normalise #(.N(1), .WB(WB), .F(F)) arg_norm (
-        .wide(widen(minor_lt ? m0 : m1)), .exps(minor_lt ? major_e : l_e), .m(arg_m), .e(arg_e));
-    wire          arg_gt_one;
-    bfp_cmp #(.WB(WB), .F(F)) arg_one (
-        .a_wide(widen(arg_m)), .a_exp(arg_e), .b_wide(widen(ONE_M)), .b_exp(ONE_E), .lt(), .eq(), .gt(arg_gt_one));
-    // log2 arg = (arg_e - 1) + log2(2 arg_m)
-    wire [31:0]   int_i = exp_sub(arg_e, 1);
-    wire [WB-1:0] frac;
-    bfp_log2frac #(.WB(WB), .F(F)) log2 (.m(arg_m), .frac(frac));
-    wire [W-1:0]  lod_w;
-    wire [31:0]   lod_e;
-    bfp_sum #(.N(2), .WB(WB), .F(F)) lod_sum (
-        .wide({widen(frac), widen(int_real_m(int_i))}), .exps({32'd0, int_real_e(int_i)}),
-        .s_wide(lod_w), .s_exp(lod_e));
-    wire [W-1:0]  top_w = widen(int_real_m({27'b0, fs}));
-    wire [31:0]   top_e = int_real_e({27'b0, fs});
-    wire          clamped;
-    bfp_cmp #(.WB(WB), .F(F)) lod_top (
-        .a_wide(lod_w), .a_exp(lod_e), .b_wide(top_w), .b_exp(top_e), .lt(), .eq(), .gt(clamped));
-    wire [WB:0]   lod_r = clamped ? round(top_w, top_e) : round(lod_w, lod_e);  // {saturated, value}
-    assign lod = arg_gt_one ? lod_r[WB-1:0] : {WB{1'b0}};
+    // pipeline::plain of a term (a, e) @P: {saturated, word}.
+    function [WB:0] plain;
+        input [A-1:0] t_a;
+        input [31:0] t_e;
+        reg [A-1:0] x;
+        begin
+            x = pow2(t_a, t_e + P - TF);
+            if (t_a == 0) plain = 0;
+            else if ($signed(wide_lead(t_a, t_e)) >= 5) plain = {1'b1, saturated(t_a[A-1])};
+            else plain = {1'b0, narrow(x)};
+        end
+    endfunction
 
-    // ---- step: lambda1 2^-probes_log2 r1 ----
-    wire [31:0] step_e = exp_sub(axes_e, {27'b0, n_log2});
-    wire [WB:0] s0 = round(product(m0, major0), step_e);
-    wire [WB:0] s1 = round(product(m0, major1), step_e);
-    assign step0 = s0[WB-1:0];
-    assign step1 = s1[WB-1:0];
+    // The semi-axes (pipeline::assembly; Real::wide: a mantissa as a term @T).
+    wire [WB-1:0] r1, r2;
+    wire [31:0] r1_e, r2_e;
+    mx_wide_sqrt #(.WB(WB)) sqrt1 (.a(widen(l1sq_m) << (TF - M)), .e(l1sq_e), .m(r1), .m_e(r1_e));
+    mx_wide_sqrt #(.WB(WB)) sqrt2 (.a(widen(l2sq_m) << (TF - M)), .e(l2sq_e), .m(r2), .m_e(r2_e));
+    mx_block_of #(.WB(WB), .N(2)) axes (.a({widen(r2) << (TF - M), widen(r1) << (TF - M)}), .e({r2_e, r1_e}),
+                                        .m(axes_m), .m_e(axes_e));
 
-    //             lod_clamped              aniso_clamped      saturated
-    assign flags = {1'b0, arg_gt_one && clamped, !found, 5'b0,
-                    (arg_gt_one && lod_r[WB]) || s0[WB] || s1[WB]};
+    // Texels L1, L2 (times 2^(fs - 1)), clamped below at one (Real::one, 1/2 2^1); normalised
+    // reals compare by exponent, then mantissa, and lead at e - 1.
+    wire [31:0] fs32 = {27'b0, fs}, ma32 = {27'b0, ma};
+    wire [31:0] l1_e = e_add(r1_e, fs32 - 1), l2_e = e_add(r2_e, fs32 - 1);
+    wire [WB-1:0] one = int_word(1, M - 1);
+    wire c1_one = real_cmp(r1, l1_e, one, 1) == 2'b01, c2_one = real_cmp(r2, l2_e, one, 1) == 2'b01;
+    wire [WB-1:0] c1 = c1_one ? one : r1, c2 = c2_one ? one : r2;
+    wire [31:0] c1_e = c1_one ? 32'd1 : l1_e, c2_e = c2_one ? 32'd1 : l2_e;
+    wire [31:0] k0_diff = e_sub(e_sub(c1_e, 1), e_sub(c2_e, 1));
+    wire [31:0] k0 = k0_diff[31] ? 32'd0 : k0_diff;
+    wire [31:0] k = (real_cmp(c2, e_add(c2_e, k0), c1, c1_e) == 2'b01) ? e_add(k0, 1) : k0;
+    wire aniso_clamped = $signed(k) > $signed(ma32);
+    wire [31:0] probes = aniso_clamped ? ma32 : k;
+    assign probes_log2 = probes[4:0];
+
+    // lod = log2 max(L2, L1 / max_aniso) = e + log2 m of that real.
+    wire [31:0] s1_e = e_add(l1_e, -ma32);
+    wire arg_major = real_cmp(r2, l2_e, r1, s1_e) == 2'b01;
+    wire [WB-1:0] lm = arg_major ? r1 : r2;
+    wire [31:0] le = arg_major ? s1_e : l2_e;
+    wire [WB-1:0] fs_word = int_word(fs32, P);
+    wire [WB-1:0] log2 = int_word(le, P) + log2_mantissa(lm);
+    wire above_one = real_cmp(lm, le, one, 1) == 2'b10;
+    wire lod_clamped = above_one && ($signed(le) > $signed(fs32 + 1) || $signed(log2) > $signed(fs_word));
+    assign lod = !above_one ? {WB{1'b0}} : lod_clamped ? fs_word : log2;
+
+    // step = plain(lambda1 r1_i 2^-N).
+    wire [31:0] step_e = e_add(r1_e, -probes);
+    wire [WB:0] s0 = plain(pow2(mul(r1, major[0 +: WB]), -3), step_e);
+    wire [WB:0] s1 = plain(pow2(mul(r1, major[WB +: WB]), -3), step_e);
+    assign step = {s1[WB-1:0], s0[WB-1:0]};
+    //             lod_clamped  aniso_clamped                    saturated
+    assign flags = {1'b0, lod_clamped, aniso_clamped, 5'b0, s0[WB] | s1[WB]};
 endmodule

@@ -1,35 +1,30 @@
-// eigen::eigen::<Table<T>> then eigen::semi_axes (core/src/eigen.rs): the shape of K
-// (b, c - a, q), lambda1^2 = (a + c + q)/2, lambda2^2 = min(lambda1^2, max(0, det / lambda1^2)),
-// r1 from the T-entry table (or (0, 1) when K is isotropic) and the semi-axes
-// (sqrt lambda1^2, sqrt lambda2^2) normalised together. The table constants are
-// core/src/table.rs's Q62 Taylor series, evaluated at elaboration, rounded by from_q62
-// (T >= 2, as the core requires).
-/* verilator lint_off PINCONNECTEMPTY */  // a comparison connects only the outputs it uses
-module fp_eigen #(parameter WB = 32, F = 16, T = 10) (
-    input  [3*WB-1:0] k_m,
-    input  [31:0]     k_e,
-    input  [WB-1:0]   det_m,
-    input  [31:0]     det_e,
+// pipeline::eigen with Table<T> (steps 6-9, eq. 3, 12-20): K = F F^T exact @2M as a block
+// (a, b, c), the pair ((c - a)/2, b) normalised with one more in the exponent, q its floor
+// root @M, lambda1^2 = (a + c + q)/2 (a wide sum), det K from F's 2x2 minors (all six with
+// BUMP, else the first) normalised, squared and summed, lambda2^2 = min(lambda1^2,
+// max(0, det / lambda1^2)); r1 from the T-entry table (Table::major), (0, 1) and isotropic
+// when the pair is zero.
+module fp_eigen #(parameter WB = 32, BUMP = 1, T = 10) (
+    input  [8*WB-1:0] f_m,
+    input  [31:0]     f_e,
+    output [3*WB-1:0] k_m,
+    output [31:0]     k_e,
     output [WB-1:0]   l1sq_m,
     output [31:0]     l1sq_e,
     output [WB-1:0]   l2sq_m,
     output [31:0]     l2sq_e,
-    output [WB-1:0]   major0,
-    output [WB-1:0]   major1,
-    output [2*WB-1:0] axes_m,
-    output [31:0]     axes_e,
+    output [2*WB-1:0] major,
     output [8:0]      flags
 );
-    localparam W = 2 * WB + 4;
-    `include "bfp_functions.vh"
+    `include "mx_functions.vh"
+    localparam COLS = BUMP ? 4 : 2;
+    localparam MINORS = BUMP ? 6 : 1;
 
-    // ---- table.rs, in i128 (128-bit signed) ----
+    // ---- core/src/table.rs in i128: sin (or cos) of num * 45 / (T - 1) degrees in Q62
+    // (angle_q62, sin_cos_q62's 24 Taylor terms with floor shifts and truncating divisions,
+    // clamp_q62), then Num::constant at the mantissa point (round to nearest, ties up).
     localparam signed [127:0] ONE_Q62 = 128'sd1 <<< 62;
-    localparam signed [127:0] PI_Q62 = 128'sh0000_0000_0000_0000_c90f_daa2_2168_c235;  // round(pi 2^62)
-
-    // sin (or cos, with want_cos) of the angle num * 45 / (T - 1) degrees in Q62: table.rs
-    // angle_q62, then sin_cos_q62 (24 Taylor terms, floor shifts, truncating divisions) and
-    // clamp_q62.
+    localparam signed [127:0] PI_Q62 = 128'sh0000_0000_0000_0000_c90f_daa2_2168_c235;
     function signed [127:0] table_q62;
         input integer num;
         input want_cos;
@@ -59,111 +54,112 @@ module fp_eigen #(parameter WB = 32, F = 16, T = 10) (
             else if (table_q62 < -ONE_Q62) table_q62 = -ONE_Q62;
         end
     endfunction
-
-    // Scalar::neg: {saturated, -x}, the most negative word giving the largest.
-    function [WB:0] neg;
-        input [WB-1:0] x;
-        neg = (x == {1'b1, {(WB - 1){1'b0}}}) ? {1'b1, 1'b0, {(WB - 1){1'b1}}} : {1'b0, -x};
-    endfunction
-
-    wire [WB-1:0] a = k_m[0 +: WB];
-    wire [WB-1:0] b = k_m[WB +: WB];
-    wire [WB-1:0] c = k_m[2*WB +: WB];
-
-    // ---- shape: c - a, q = sqrt((c - a)^2 + 4 b^2) ----
-    wire [W-1:0]  cma_w;
-    wire [31:0]   cma_we;
-    wire [WB-1:0] cma_m;
-    wire [31:0]   cma_e;
-    bfp_sum #(.N(2), .WB(WB), .F(F)) cma_sum (
-        .wide({wide_neg(widen(a)), widen(c)}), .exps({k_e, k_e}), .s_wide(cma_w), .s_exp(cma_we));
-    bfp_normalise #(.N(1), .WB(WB), .F(F)) cma_norm (.wide(cma_w), .exps(cma_we), .m(cma_m), .e(cma_e));
-
-    wire [W-1:0]  qsq_w;
-    wire [31:0]   qsq_e;
-    wire [WB-1:0] q_m;
-    wire [31:0]   q_e;
-    bfp_sum #(.N(2), .WB(WB), .F(F)) qsq_sum (
-        .wide({product(b, b), product(cma_m, cma_m)}),
-        .exps({exp_add(exp_add(k_e, k_e), 2), exp_add(cma_e, cma_e)}), .s_wide(qsq_w), .s_exp(qsq_e));
-    bfp_sqrt #(.WB(WB), .F(F)) q_sqrt (.t_wide(qsq_w), .t_exp(qsq_e), .r_m(q_m), .r_exp(q_e));
-
-    // ---- lambda1^2 = (a + c + q) / 2 ----
-    wire [W-1:0] l1_w;
-    wire [31:0]  l1_we;
-    bfp_sum #(.N(3), .WB(WB), .F(F)) l1_sum (
-        .wide({widen(q_m), widen(c), widen(a)}), .exps({q_e, k_e, k_e}), .s_wide(l1_w), .s_exp(l1_we));
-    bfp_normalise #(.N(1), .WB(WB), .F(F)) l1_norm (
-        .wide(l1_w), .exps(exp_sub(l1_we, 1)), .m(l1sq_m), .e(l1sq_e));
-
-    // ---- lambda2^2: det / lambda1^2 (only when lambda1^2 != 0), max 0, min lambda1^2 ----
-    wire          l1_zero = l1sq_m == 0;
-    wire [WB-1:0] dq_m;
-    wire [31:0]   dq_e;
-    wire          div_sat, div_guard;
-    bfp_div #(.WB(WB), .F(F)) l2_div (
-        .a_wide(widen(det_m)), .a_exp(det_e), .b_m(l1sq_m), .b_exp(l1sq_e),
-        .q_m(dq_m), .q_exp(dq_e), .sat(div_sat), .div_guard(div_guard));
-    wire          dq_neg = dq_m[WB-1];
-    wire [WB-1:0] qp_m = dq_neg ? {WB{1'b0}} : dq_m;
-    wire [31:0]   qp_e = dq_neg ? 32'd0 : dq_e;
-    wire          qp_gt;
-    bfp_cmp #(.WB(WB), .F(F)) l2_cmp (
-        .a_wide(widen(qp_m)), .a_exp(qp_e), .b_wide(widen(l1sq_m)), .b_exp(l1sq_e),
-        .lt(), .eq(), .gt(qp_gt));
-    assign l2sq_m = l1_zero ? {WB{1'b0}} : qp_gt ? l1sq_m : qp_m;
-    assign l2sq_e = l1_zero ? 32'd0 : qp_gt ? l1sq_e : qp_e;
-
-    // ---- table_index: j = #{k < T-1 : |2b| cos(2 g_k) > |c - a| sin(2 g_k)}, exact ----
-    wire [T*WB-1:0] sin_tab, cos_tab;
-    wire [T-2:0]    above;
-    genvar k;
-    generate
-        for (k = 0; k < T; k = k + 1) begin : tab
-            localparam [WB-1:0] SIN = from_q62(table_q62(k, 1'b0));
-            localparam [WB-1:0] COS = from_q62(table_q62(k, 1'b1));
-            assign sin_tab[k*WB +: WB] = SIN;
-            assign cos_tab[k*WB +: WB] = COS;
+    // ((2 bits >> (62 - M)) + 1) >> 1 is the core's (bits >> (61 - M) + 1) >> 1 for M < 62
+    // and bits itself for M = 62.
+    /* verilator lint_off UNUSEDSIGNAL */
+    function [WB-1:0] q62_word;
+        input signed [127:0] bits;
+        reg signed [127:0] raw;
+        begin
+            raw = (((bits <<< 1) >>> (62 - M)) + 1) >>> 1;
+            q62_word = raw[WB-1:0];
         end
-        for (k = 0; k < T - 1; k = k + 1) begin : split
-            localparam [WB-1:0] SPLIT_SIN = from_q62(table_q62(2 * k + 1, 1'b0));
-            localparam [WB-1:0] SPLIT_COS = from_q62(table_q62(2 * k + 1, 1'b1));
-            wire [W-1:0] left = product(b, SPLIT_COS);
-            wire [W-1:0] right = product(cma_m, SPLIT_SIN);
-            bfp_cmp #(.WB(WB), .F(F)) cmp (
-                .a_wide(b[WB-1] ? wide_neg(left) : left), .a_exp(exp_add(k_e, 1)),
-                .b_wide(cma_m[WB-1] ? wide_neg(right) : right), .b_exp(cma_e),
-                .lt(), .eq(), .gt(above[k]));
+    endfunction
+    /* verilator lint_on UNUSEDSIGNAL */
+
+    // ---- K = F F^T ----
+    reg [A-1:0] a, b, c;
+    integer j;
+    always @* begin
+        {a, b, c} = 0;
+        for (j = 0; j < COLS; j = j + 1) begin
+            a = a + mul(f_m[j*WB +: WB], f_m[j*WB +: WB]);
+            b = b + mul(f_m[j*WB +: WB], f_m[(4+j)*WB +: WB]);
+            c = c + mul(f_m[(4+j)*WB +: WB], f_m[(4+j)*WB +: WB]);
+        end
+    end
+    wire [31:0] ke = e_add(f_e, f_e);
+    mx_normalise #(.WB(WB), .N(3), .FRAC(2 * M)) k_norm (.a({c, b, a}), .e(ke), .m(k_m), .m_e(k_e));
+
+    // ---- the pair (d, b2) = ((c - a)/2, b), q, lambda1^2 ----
+    wire [2*WB-1:0] pair;
+    wire [31:0] pair_e;
+    mx_normalise #(.WB(WB), .N(2), .FRAC(2 * M)) pair_norm (.a({b, pow2(c - a, -1)}), .e(e_add(ke, 1)), .m(pair),
+                                                            .m_e(pair_e));
+    wire [WB-1:0] d = pair[0 +: WB], b2 = pair[WB +: WB];
+    wire [WB-1:0] q = sqrt(mul(d, d) + mul(b2, b2));
+    wire [A-1:0] l1_sum;
+    wire [31:0] l1_sum_e;
+    mx_sum #(.WB(WB), .N(3)) l1_terms (.a({widen(q) << (M - 3), pow2(c, -3), pow2(a, -3)}), .e({pair_e, ke, ke}),
+                                       .s(l1_sum), .s_e(l1_sum_e));
+    mx_normalise #(.WB(WB), .N(1), .FRAC(TF)) l1_norm (.a(l1_sum), .e(e_add(l1_sum_e, -1)), .m(l1sq_m),
+                                                      .m_e(l1sq_e));
+
+    // ---- det K and lambda2^2 ----
+    function [A-1:0] minor;
+        input [8*WB-1:0] x;
+        input integer i0, i1;
+        minor = mul(x[i0*WB +: WB], x[(4+i1)*WB +: WB]) - mul(x[i1*WB +: WB], x[(4+i0)*WB +: WB]);
+    endfunction
+    wire [MINORS*A-1:0] minors;
+    generate
+        if (BUMP) begin : six
+            assign minors = {minor(f_m, 2, 3), minor(f_m, 1, 3), minor(f_m, 1, 2), minor(f_m, 0, 3), minor(f_m, 0, 2),
+                              minor(f_m, 0, 1)};
+        end else begin : one
+            assign minors = minor(f_m, 0, 1);
         end
     endgenerate
-    reg [31:0] j;  // at most T - 1, so the core's .min(T - 1) never acts
-    integer i;
+    wire [MINORS*WB-1:0] mn;
+    wire [31:0] mn_e;
+    mx_normalise #(.WB(WB), .N(MINORS), .FRAC(2 * M)) mn_norm (.a(minors), .e(f_e << 1), .m(mn), .m_e(mn_e));
+    reg [A-1:0] mn_sq;
     always @* begin
-        j = 0;
-        for (i = 0; i < T - 1; i = i + 1) j = j + {31'b0, above[i]};
+        mn_sq = 0;
+        for (j = 0; j < MINORS; j = j + 1) mn_sq = mn_sq + mul(mn[j*WB +: WB], mn[j*WB +: WB]);
     end
+    wire [WB-1:0] det_m;
+    wire [31:0] det_e;
+    mx_normalise #(.WB(WB), .N(1), .FRAC(2 * M)) det_norm (.a(mn_sq), .e(e_add(mn_e, mn_e)), .m(det_m), .m_e(det_e));
+    wire [WB-1:0] ratio_m;
+    wire [31:0] ratio_e;
+    mx_normalise #(.WB(WB), .N(1), .FRAC(M)) ratio_norm (.a(widen(quot(widen(det_m) << M, l1sq_m))),
+                                                        .e(e_add(det_e, -l1sq_e)), .m(ratio_m), .m_e(ratio_e));
+    wire [WB-1:0] pos_m = ratio_m[WB-1] ? {WB{1'b0}} : ratio_m;
+    wire [31:0] pos_e = ratio_m[WB-1] ? 32'd0 : ratio_e;
+    wire above = real_cmp(pos_m, pos_e, l1sq_m, l1sq_e) == 2'b10;
+    wire l1_zero = l1sq_m == 0;
+    assign l2sq_m = l1_zero ? {WB{1'b0}} : above ? l1sq_m : pos_m;
+    assign l2sq_e = l1_zero ? 32'd0 : above ? l1sq_e : pos_e;
 
-    // ---- Table::major: (sin, cos) of entry j with sign(alpha) = sign(b) sign(c - a) ----
-    wire [WB-1:0] sin_j = sin_tab[j*WB +: WB];
-    wire [WB-1:0] cos_j = cos_tab[j*WB +: WB];
-    wire          d_nonneg = !cma_m[WB-1];
-    wire          negative = b[WB-1] == d_nonneg;
-    wire [WB:0]   sin_a = (negative && b != 0) ? neg(sin_j) : {1'b0, sin_j};  // {saturated, value}
-    wire [WB:0]   sin_a_neg = neg(sin_a[WB-1:0]);
-    wire          isotropic = cma_m == 0 && b == 0;
-    localparam [WB-1:0] ONE_WORD = from_q62(ONE_Q62);
-    assign major0 = isotropic ? {WB{1'b0}} : d_nonneg ? sin_a[WB-1:0] : cos_j;
-    assign major1 = isotropic ? ONE_WORD : d_nonneg ? cos_j : sin_a_neg[WB-1:0];
-    wire major_sat = !isotropic && (sin_a[WB] || (!d_nonneg && sin_a_neg[WB]));
-
-    // ---- semi_axes ----
-    wire [WB-1:0] s1_m, s2_m;
-    wire [31:0]   s1_e, s2_e;
-    bfp_sqrt #(.WB(WB), .F(F)) l1_sqrt (.t_wide(widen(l1sq_m)), .t_exp(l1sq_e), .r_m(s1_m), .r_exp(s1_e));
-    bfp_sqrt #(.WB(WB), .F(F)) l2_sqrt (.t_wide(widen(l2sq_m)), .t_exp(l2sq_e), .r_m(s2_m), .r_exp(s2_e));
-    bfp_normalise #(.N(2), .WB(WB), .F(F)) axes_norm (
-        .wide({widen(s2_m), widen(s1_m)}), .exps({s2_e, s1_e}), .m(axes_m), .e(axes_e));
-
-    //             div_guard                 isotropic            saturated
-    assign flags = {!l1_zero && div_guard, 2'b0, isotropic, 4'b0, (!l1_zero && div_sat) || major_sat};
+    // ---- Table::major: entry j = #{k < T-1 : |b2| cos 2g_k > |d| sin 2g_k} (monotone in k,
+    // so the count is the binary search's result) ----
+    wire [WB-1:0] ad = narrow(magnitude(d)), ab = narrow(magnitude(b2));
+    wire [T*WB-1:0] sin_tab, cos_tab;
+    wire [T-2:0] passes;
+    genvar i;
+    generate
+        for (i = 0; i < T; i = i + 1) begin : tab
+            localparam [WB-1:0] SIN = q62_word(table_q62(i, 1'b0));
+            localparam [WB-1:0] COS = q62_word(table_q62(i, 1'b1));
+            assign sin_tab[i*WB +: WB] = SIN;
+            assign cos_tab[i*WB +: WB] = COS;
+        end
+        for (i = 0; i < T - 1; i = i + 1) begin : split
+            localparam [WB-1:0] SPLIT_SIN = q62_word(table_q62(2 * i + 1, 1'b0));
+            localparam [WB-1:0] SPLIT_COS = q62_word(table_q62(2 * i + 1, 1'b1));
+            assign passes[i] = $signed(mul(ab, SPLIT_COS)) > $signed(mul(ad, SPLIT_SIN));
+        end
+    endgenerate
+    reg [31:0] entry;
+    always @* begin
+        entry = 0;
+        for (j = 0; j < T - 1; j = j + 1) entry = entry + {31'b0, passes[j]};
+    end
+    wire [WB-1:0] sin_j = sin_tab[entry*WB +: WB], cos_j = cos_tab[entry*WB +: WB];
+    wire d_nonneg = !d[WB-1];
+    wire [WB-1:0] sin_a = (b2[WB-1] == d_nonneg && b2 != 0) ? -sin_j : sin_j;
+    wire isotropic = pair == 0;
+    assign major = isotropic ? {int_word(1, M), {WB{1'b0}}} : d_nonneg ? {cos_j, sin_a} : {-sin_a, cos_j};
+    assign flags = {3'b0, isotropic, 5'b0};  // isotropic
 endmodule

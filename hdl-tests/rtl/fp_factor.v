@@ -1,9 +1,10 @@
-// covariance::footprint_factor (core/src/covariance.rs), with BUMP the rough product of
-// pipeline::trace before it: rough' = normalise(|n_I| (d1, d2, d3)), then per row r
-// F[r] = (rho d0[r], rho d1[r], d1' me0[r], sum(d2' me0[r], d3' me1[r])), the eight
-// normalised together. Without BUMP the last two columns are zero and me0, me1, n_len,
-// rough are ignored. Nothing here saturates: the flags are zero.
-module fp_factor #(parameter WB = 32, F = 16, BUMP = 1) (
+// pipeline::factor (steps 6-7): F = [rho D | B'] as one block of 8 (row-major, 4 columns):
+// rho/|r_m| @(M-1) times D's columns and, with BUMP, g_i = |n_I| d_i/|r_m| @(M-2) (each
+// word floored) times M e1, M e2: B'[:,0] = g1 M e1, B'[:,1] = g2 M e1 + g3 M e2 (a wide
+// sum); every entry a term @T with its own exponent, normalised together.
+module fp_factor #(parameter WB = 32, BUMP = 1) (
+    input  [WB-1:0]   inv,
+    input  [31:0]     inv_e,
     input  [2*WB-1:0] d0_m,
     input  [31:0]     d0_e,
     input  [2*WB-1:0] d1_m,
@@ -14,51 +15,46 @@ module fp_factor #(parameter WB = 32, F = 16, BUMP = 1) (
     input  [31:0]     me0_e,
     input  [2*WB-1:0] me1_m,
     input  [31:0]     me1_e,
-    input  [WB-1:0]   n_len_m,
-    input  [31:0]     n_len_e,
     input  [3*WB-1:0] rough_m,
     input  [31:0]     rough_e,
+    input  [WB-1:0]   n_len,
     output [8*WB-1:0] f_m,
-    output [31:0]     f_e,
-    output [8:0]      flags
+    output [31:0]     f_e
 );
-    localparam W = 2 * WB + 4;
-    `include "bfp_functions.vh"
-
-    wire [8*W-1:0]  terms;  // F's entries row-major: (r, c) at index 4r + c
-    wire [8*32-1:0] term_e;
-    genvar r;
+    `include "mx_functions.vh"
+    wire [WB-1:0] rho_inv = narrow(pow2(mul(rho_m, inv), -M));
+    wire [31:0] re = e_add(rho_e, inv_e);
+    wire [8*A-1:0] terms;
+    wire [8*32-1:0] exps;
+    genvar row, i;
     generate
-        for (r = 0; r < 2; r = r + 1) begin : row
-            assign terms[(4*r)*W +: W] = product(rho_m, d0_m[r*WB +: WB]);
-            assign terms[(4*r+1)*W +: W] = product(rho_m, d1_m[r*WB +: WB]);
-            assign term_e[(4*r)*32 +: 32] = exp_add(rho_e, d0_e);
-            assign term_e[(4*r+1)*32 +: 32] = exp_add(rho_e, d1_e);
+        for (row = 0; row < 2; row = row + 1) begin : aperture
+            assign terms[(4*row)*A +: A] = pow2(mul(rho_inv, d0_m[row*WB +: WB]), -2);
+            assign terms[(4*row+1)*A +: A] = pow2(mul(rho_inv, d1_m[row*WB +: WB]), -2);
+            assign exps[(4*row)*32 +: 32] = e_add(re, d0_e);
+            assign exps[(4*row+1)*32 +: 32] = e_add(re, d1_e);
         end
-        if (BUMP != 0) begin : bump
-            wire [3*WB-1:0] d_m;  // rough' = (d1', d2', d3')
-            wire [31:0]     d_e;
-            wire [31:0]     prod_e = exp_add(n_len_e, rough_e);
-            bfp_normalise #(.N(3), .WB(WB), .F(F)) rough_norm (
-                .wide({product(n_len_m, rough_m[2*WB +: WB]), product(n_len_m, rough_m[WB +: WB]),
-                       product(n_len_m, rough_m[0 +: WB])}),
-                .exps({3{prod_e}}), .m(d_m), .e(d_e));
-            for (r = 0; r < 2; r = r + 1) begin : row
-                assign terms[(4*r+2)*W +: W] = product(d_m[0 +: WB], me0_m[r*WB +: WB]);
-                assign term_e[(4*r+2)*32 +: 32] = exp_add(d_e, me0_e);
-                bfp_sum #(.N(2), .WB(WB), .F(F)) sum (
-                    .wide({product(d_m[2*WB +: WB], me1_m[r*WB +: WB]), product(d_m[WB +: WB], me0_m[r*WB +: WB])}),
-                    .exps({exp_add(d_e, me1_e), exp_add(d_e, me0_e)}),
-                    .s_wide(terms[(4*r+3)*W +: W]), .s_exp(term_e[(4*r+3)*32 +: 32]));
+        if (BUMP) begin : bump
+            wire [3*WB-1:0] g;
+            for (i = 0; i < 3; i = i + 1) begin : gain
+                wire [WB-1:0] rn = narrow(pow2(mul(n_len, rough_m[i*WB +: WB]), -M));
+                assign g[i*WB +: WB] = narrow(pow2(mul(rn, inv), -M));
             end
-        end else begin : no_bump
-            // The bump inputs are ignored (Verilator's lint skips *unused* names).
-            wire unused_bump = &{1'b0, me0_m, me0_e, me1_m, me1_e, n_len_m, n_len_e, rough_m, rough_e};
-            for (r = 0; r < 2; r = r + 1) begin : row
-                assign {terms[(4*r+2)*W +: 2*W], term_e[(4*r+2)*32 +: 64]} = 0;
+            wire [31:0] ge = e_add(rough_e, inv_e);
+            for (row = 0; row < 2; row = row + 1) begin : columns
+                // Wide::product(g_i, M-2, me_j[row], M, g_e + e_j).
+                wire [2*A-1:0] sum_a = {pow2(mul(g[2*WB +: WB], me1_m[row*WB +: WB]), -1),
+                                        pow2(mul(g[WB +: WB], me0_m[row*WB +: WB]), -1)};
+                mx_sum #(.WB(WB), .N(2)) sum (.a(sum_a), .e({e_add(ge, me1_e), e_add(ge, me0_e)}),
+                                              .s(terms[(4*row+3)*A +: A]), .s_e(exps[(4*row+3)*32 +: 32]));
+                assign terms[(4*row+2)*A +: A] = pow2(mul(g[0 +: WB], me0_m[row*WB +: WB]), -1);
+                assign exps[(4*row+2)*32 +: 32] = e_add(ge, me0_e);
+            end
+        end else begin : smooth
+            for (row = 0; row < 2; row = row + 1) begin : columns
+                assign {terms[(4*row+2)*A +: 2*A], exps[(4*row+2)*32 +: 64]} = 0;
             end
         end
     endgenerate
-    bfp_normalise #(.N(8), .WB(WB), .F(F)) factor (.wide(terms), .exps(term_e), .m(f_m), .e(f_e));
-    assign flags = 9'b0;
+    mx_block_of #(.WB(WB), .N(8)) norm (.a(terms), .e(exps), .m(f_m), .m_e(f_e));
 endmodule

@@ -1,39 +1,26 @@
-// Step 2, the perturbed normal: normal::perturbed_normal (core/src/normal.rs). Combinational.
-// nb = normalise(|n_I| b), then component k = normalise(sum([n_k, nb_0 e1_k, nb_1 e2_k])).
-// Only `saturated` could be raised, and neither exact sums nor normalise saturate: flags = 0.
-module fp_normal #(parameter WB = 32, F = 16) (
+// pipeline::perturbed_normal (step 2): n_mod = n_I + |n_I| (b1 e1 + b2 e2): |n_I| b @(M-1)
+// (floor), the tangent part @T with b's exponent, n_I @T with exponent 0, the two groups
+// added (pipeline::add_groups) and normalised.
+module fp_normal #(parameter WB = 32) (
     input  [3*WB-1:0] n_m,
-    input  [31:0]     n_e,
-    input  [3*WB-1:0] e1_m,
-    input  [31:0]     e1_e,
-    input  [3*WB-1:0] e2_m,
-    input  [31:0]     e2_e,
-    input  [WB-1:0]   n_len_m,
-    input  [31:0]     n_len_e,
+    input  [3*WB-1:0] e1,
+    input  [3*WB-1:0] e2,
+    input  [WB-1:0]   n_len,
     input  [2*WB-1:0] b_m,
     input  [31:0]     b_e,
     output [3*WB-1:0] n_mod_m,
-    output [31:0]     n_mod_e,
-    output [8:0]      flags
+    output [31:0]     n_mod_e
 );
-    localparam W = 2 * WB + 4;
-    `include "bfp_functions.vh"
-    wire [2*WB-1:0] nb_m;
-    wire [31:0] nb_e;
-    wire [31:0] pe = exp_add(n_len_e, b_e);
-    bfp_normalise #(.N(2), .WB(WB), .F(F)) norm_nb (
-        .wide({product(n_len_m, b_m[WB +: WB]), product(n_len_m, b_m[0 +: WB])}), .exps({pe, pe}), .m(nb_m), .e(nb_e));
-
-    wire [3*W-1:0] t_wide;
-    wire [3*32-1:0] t_exp;
-    genvar g;
+    `include "mx_functions.vh"
+    wire [WB-1:0] nb0 = narrow(pow2(mul(n_len, b_m[0 +: WB]), -M)), nb1 = narrow(pow2(mul(n_len, b_m[WB +: WB]), -M));
+    wire [3*A-1:0] base, tangent;
+    genvar k;
     generate
-        for (g = 0; g < 3; g = g + 1) begin : g_sum
-            bfp_sum #(.N(3), .WB(WB), .F(F)) sum (
-                .wide({product(nb_m[WB +: WB], e2_m[g*WB +: WB]), product(nb_m[0 +: WB], e1_m[g*WB +: WB]), widen(n_m[g*WB +: WB])}),
-                .exps({exp_add(nb_e, e2_e), exp_add(nb_e, e1_e), n_e}), .s_wide(t_wide[g*W +: W]), .s_exp(t_exp[g*32 +: 32]));
+        for (k = 0; k < 3; k = k + 1) begin : part
+            assign base[k*A +: A] = pow2(mul(n_m[k*WB +: WB], int_word(1, M)), -3);
+            assign tangent[k*A +: A] = pow2(mul(nb0, e1[k*WB +: WB]), -2)
+                                       + pow2(mul(nb1, e2[k*WB +: WB]), -2);
         end
     endgenerate
-    bfp_normalise #(.N(3), .WB(WB), .F(F)) norm_n (.wide(t_wide), .exps(t_exp), .m(n_mod_m), .e(n_mod_e));
-    assign flags = 9'b0;
+    mx_add_groups #(.WB(WB), .N(3)) sum (.a(base), .ea(32'd0), .b(tangent), .eb(b_e), .m(n_mod_m), .m_e(n_mod_e));
 endmodule
