@@ -86,10 +86,12 @@ impl MixedFormat {
     /// A format by name: its own, or one of today's names for its successor (decision 39).
     pub fn parse(s: &str) -> Result<MixedFormat, String> {
         use clap::ValueEnum;
-        MixedFormat::from_str(s, true).or_else(|_| Format::from_str(s, true).map(MixedFormat::successor)).map_err(|_| {
-            let names: Vec<&str> = MixedFormat::ALL.iter().map(|f| f.name()).collect();
-            format!("unknown format {s:?}: {} or one of today's names (i16f16, i4f12, ...)", names.join(", "))
-        })
+        MixedFormat::from_str(s, true).or_else(|_| Format::from_str(s, true).map(MixedFormat::successor)).map_err(
+            |_| {
+                let names: Vec<&str> = MixedFormat::ALL.iter().map(|f| f.name()).collect();
+                format!("unknown format {s:?}: {} or one of today's names (i16f16, i4f12, ...)", names.join(", "))
+            },
+        )
     }
 
     /// The name on the command line.

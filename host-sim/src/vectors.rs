@@ -768,7 +768,9 @@ pub fn trace_fragment(f: &FragmentF64, effects: EffectSet, format: MixedFormat, 
                                 let exp = file.fields[i..]
                                     .iter()
                                     .position(|g| g.kind == Kind::Exponent)
-                                    .filter(|j| file.fields[i + j].name.starts_with(field.name.split('.').next().unwrap_or("")))
+                                    .filter(|j| {
+                                        file.fields[i + j].name.starts_with(field.name.split('.').next().unwrap_or(""))
+                                    })
                                     .map_or(0, |j| decode(words[i + j], EXP_BITS));
                                 json!(x as f64 * 2f64.powi(exp as i32 - field.point))
                             }

@@ -57,7 +57,9 @@ fn interface(stage: &str) -> Vec<String> {
     let flags = names(&["flags"]);
     let parts: Vec<Vec<String>> = match stage {
         "frame" => vec![mantissas("n", 3), mantissas("h", 3), words("e1", 3), words("e2", 3), names(&["n_len"]), flags],
-        "normal" => vec![mantissas("n", 3), words("e1", 3), words("e2", 3), names(&["n_len"]), block("b", 2), block("n_mod", 3)],
+        "normal" => {
+            vec![mantissas("n", 3), words("e1", 3), words("e2", 3), names(&["n_len"]), block("b", 2), block("n_mod", 3)]
+        }
         "reflect" => vec![mantissas("v", 3), block("n", 3), block("ray", 3), names(&["nn", "vn"]), flags],
         "derivative" => {
             vec![mantissas("v", 3), block("dv", 3), block("n", 3), block("dn", 3), names(&["nn", "vn"]), block("dr", 3)]
@@ -91,7 +93,12 @@ fn interface(stage: &str) -> Vec<String> {
         "unit" => {
             let mut inputs: Vec<Vec<String>> =
                 ["v", "dv_dx", "dv_dy", "n", "dn_dx", "dn_dy", "h"].iter().map(|n| block(n, 3)).collect();
-            inputs.extend([block("b", 2), block("rough", 3), words("a", 9), names(&["face_size_log2", "max_aniso_log2"])]);
+            inputs.extend([
+                block("b", 2),
+                block("rough", 3),
+                words("a", 9),
+                names(&["face_size_log2", "max_aniso_log2"]),
+            ]);
             inputs.extend([block("rho", 1), names(&["face"]), words("uv", 2), block("k", 3), block("axes", 2)]);
             inputs.extend([words("major", 2), names(&["probes_log2", "lod"]), words("step", 2), flags]);
             inputs
@@ -200,7 +207,8 @@ fn coverage_is_counted_and_required() {
 /// Today's fixed-format names export their mixed successors (decision 39).
 #[test]
 fn todays_names_are_aliases_of_their_successors() {
-    for (old, new) in [("i1f15", "fx16"), ("i4f12", "fx16"), ("i8f24", "fx32"), ("i16f16", "fx32"), ("i32f32", "fx64")] {
+    for (old, new) in [("i1f15", "fx16"), ("i4f12", "fx16"), ("i8f24", "fx32"), ("i16f16", "fx32"), ("i32f32", "fx64")]
+    {
         let (code, err, a) = vectors(&format!("alias-{old}"), &["--random", "40", "--format", old]);
         assert_eq!(code, 0, "{err}");
         let (code, err, b) = vectors(&format!("alias-{new}-{old}"), &["--random", "40", "--format", new]);
