@@ -121,16 +121,14 @@ impl Vector {
         self
     }
     fn block<F: RawWord, const N: usize>(&mut self, name: &str, input: bool, b: &Block<F, N>) -> &mut Self {
-        for (i, m) in b.m.iter().enumerate() {
-            let field = if N == 1 { format!("{name}.m") } else { format!("{name}.m{i}") };
-            self.push(field, input, Kind::Mantissa, F::BITS as u32, m_frac::<F>(), m.raw());
-        }
-        self.exponent(&format!("{name}.e"), input, b.exponent())
+        self.mantissas(name, input, &b.m).exponent(&format!("{name}.e"), input, b.exponent())
     }
-    /// A block's mantissas without its exponent (a stage that reads only them).
+    /// A block's mantissas (`name.m` for one, else `name.m0 ..`), alone where a stage reads
+    /// only them.
     fn mantissas<F: RawWord>(&mut self, name: &str, input: bool, m: &[F]) -> &mut Self {
         for (i, x) in m.iter().enumerate() {
-            self.push(format!("{name}.m{i}"), input, Kind::Mantissa, F::BITS as u32, m_frac::<F>(), x.raw());
+            let field = if m.len() == 1 { format!("{name}.m") } else { format!("{name}.m{i}") };
+            self.push(field, input, Kind::Mantissa, F::BITS as u32, m_frac::<F>(), x.raw());
         }
         self
     }
@@ -763,15 +761,14 @@ pub fn trace_fragment(f: &FragmentF64, effects: EffectSet, format: MixedFormat, 
                         let x = decode(words[i], field.width);
                         let value = match field.kind {
                             Kind::Mantissa => {
-                                // The block's exponent is the next exponent field (none: a
-                                // stage that reads only the mantissas).
-                                let exp = file.fields[i..]
+                                // The block's exponent field `<block>.e` (none: a stage that
+                                // reads only the mantissas).
+                                let block = field.name.split('.').next().unwrap_or("");
+                                let exp = file
+                                    .fields
                                     .iter()
-                                    .position(|g| g.kind == Kind::Exponent)
-                                    .filter(|j| {
-                                        file.fields[i + j].name.starts_with(field.name.split('.').next().unwrap_or(""))
-                                    })
-                                    .map_or(0, |j| decode(words[i + j], EXP_BITS));
+                                    .position(|g| g.kind == Kind::Exponent && g.name == format!("{block}.e"))
+                                    .map_or(0, |j| decode(words[j], EXP_BITS));
                                 json!(x as f64 * 2f64.powi(exp as i32 - field.point))
                             }
                             Kind::Word => json!(x as f64 * 2f64.powi(-field.point)),

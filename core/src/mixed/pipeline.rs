@@ -195,14 +195,7 @@ fn frame<F: Num>(n: &[F; 3], h: &[F; 3], flags: &mut Flags) -> Frame<F> {
     let c = parallel.unwrap_or_else(|| {
         flags.insert(Flags::FRAME_FALLBACK);
         // The axis of n's smallest |component|, ties x over y over z.
-        let mag = |i: usize| {
-            let w = F::widen(n[i]);
-            if w < F::ACC_ZERO {
-                F::neg(w)
-            } else {
-                w
-            }
-        };
+        let mag = |i: usize| magnitude::<F>(n[i]);
         let axis = if mag(0) <= mag(1) && mag(0) <= mag(2) {
             0
         } else if mag(1) <= mag(2) {
