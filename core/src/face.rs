@@ -33,6 +33,21 @@ pub struct FaceAxes {
     pub t_sign: i8,
 }
 
+/// The rows of method.md section 1's face table, in code order.
+const FACE_TABLE: [FaceAxes; 6] = {
+    const fn row(major: usize, s_axis: usize, s_sign: i8, t_axis: usize, t_sign: i8) -> FaceAxes {
+        FaceAxes { major, s_axis, s_sign, t_axis, t_sign }
+    }
+    [
+        row(0, 2, -1, 1, -1),
+        row(0, 2, 1, 1, -1),
+        row(1, 0, 1, 2, 1),
+        row(1, 0, 1, 2, -1),
+        row(2, 0, 1, 1, -1),
+        row(2, 0, -1, 1, -1),
+    ]
+};
+
 impl Face {
     /// All faces in code order.
     pub const ALL: [Face; 6] = [Face::PosX, Face::NegX, Face::PosY, Face::NegY, Face::PosZ, Face::NegZ];
@@ -79,17 +94,10 @@ impl Face {
         }
     }
 
-    /// The face table row of method.md section 1.
+    /// The face table row of method.md section 1 (one load from a table, in code order).
+    #[inline(always)]
     pub const fn axes(self) -> FaceAxes {
-        let (major, s_axis, s_sign, t_axis, t_sign) = match self {
-            Face::PosX => (0, 2, -1, 1, -1),
-            Face::NegX => (0, 2, 1, 1, -1),
-            Face::PosY => (1, 0, 1, 2, 1),
-            Face::NegY => (1, 0, 1, 2, -1),
-            Face::PosZ => (2, 0, 1, 1, -1),
-            Face::NegZ => (2, 0, -1, 1, -1),
-        };
-        FaceAxes { major, s_axis, s_sign, t_axis, t_sign }
+        FACE_TABLE[self as usize]
     }
 
     /// Whether the major component is negative on this face.

@@ -6,7 +6,9 @@
 //! identity and every operation the plain float operation.
 
 use crate::scalar::{Exponent, F32Fast, Implicit};
+use crate::table::TableConstants;
 use core::fmt::Debug;
+use core::marker::PhantomData;
 
 /// A number format of the mixed pipeline.
 pub trait Num: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static {
@@ -33,6 +35,8 @@ pub trait Num: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static {
     fn add(a: Self::Acc, b: Self::Acc) -> Self::Acc;
     /// `-a` (fixed: wrapping).
     fn neg(a: Self::Acc) -> Self::Acc;
+    /// `|a|` (fixed: wrapping).
+    fn abs(a: Self::Acc) -> Self::Acc;
     /// The binary point moved: `floor(a * 2^k)` (fixed; `k > 0` exact where the site's range
     /// leaves room), the identity (floats).
     fn requant(a: Self::Acc, k: i32) -> Self::Acc;
@@ -58,6 +62,9 @@ pub trait Num: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static {
     fn quotient(n: Self::Acc, d: &Self::Divisor) -> Self;
     /// A constant `bits / 2^62` at binary point `frac`, rounded to nearest (ties up).
     fn constant(bits: i64, frac: i32) -> Self;
+    /// The eigenvector table of `T` entries at the mantissa point, each constant as
+    /// [`Num::constant`] gives it, converted at compile time.
+    fn table<const T: usize>() -> &'static TableIn<Self, T>;
     /// A small integer at binary point `frac` (exact where it fits).
     fn int(i: i32, frac: i32) -> Self;
     /// Whether the value is finite (always, in fixed point).
@@ -72,6 +79,45 @@ pub trait Num: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static {
 /// The mantissa binary point of `F`: word bits minus 2 (a sign and one spare integer bit).
 pub const fn mantissa_frac(bits: i32) -> i32 {
     bits - 2
+}
+
+/// The constants of [`TableConstants`] in one format.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TableIn<F, const T: usize> {
+    /// sin(theta_j).
+    pub sin: [F; T],
+    /// cos(theta_j).
+    pub cos: [F; T],
+    /// sin(2 g_k).
+    pub split_sin: [F; T],
+    /// cos(2 g_k).
+    pub split_cos: [F; T],
+}
+
+/// Where each format's [`TableIn`] is computed (one associated constant per format).
+struct Tables<F, const T: usize>(PhantomData<F>);
+
+/// [`Tables`]' constant for one format, from its const conversion of a Q62 constant.
+macro_rules! tables {
+    ($t:ty, $convert:path) => {
+        impl<const T: usize> Tables<$t, T> {
+            const VALUES: TableIn<$t, T> = {
+                let q = TableConstants::<T>::VALUES;
+                let frac = mantissa_frac(<$t as Num>::BITS);
+                let zero = <$t as Num>::ZERO;
+                let mut t = TableIn { sin: [zero; T], cos: [zero; T], split_sin: [zero; T], split_cos: [zero; T] };
+                let mut j = 0;
+                while j < T {
+                    t.sin[j] = $convert(q.sin[j], frac);
+                    t.cos[j] = $convert(q.cos[j], frac);
+                    t.split_sin[j] = $convert(q.split_sin[j], frac);
+                    t.split_cos[j] = $convert(q.split_cos[j], frac);
+                    j += 1;
+                }
+                t
+            };
+        }
+    };
 }
 
 /// `floor(sqrt(a))` of a `u64`: on x86-64 the hardware double root, one step from the floor
@@ -129,7 +175,7 @@ fn quotient32(n: i64, d: &Divisor32) -> i32 {
 }
 
 macro_rules! impl_fixed {
-    ($word:ty, $acc:ty, $uacc:ty, $name:expr, divisor: $div:ty, |$d:ident| $make:expr,
+    ($word:ty, $acc:ty, $uacc:ty, $name:expr, $q62:ident, divisor: $div:ty, |$d:ident| $make:expr,
      |$n:ident, $q:ident| $quot:expr, sqrt: |$s:ident| $sqrt:expr) => {
         impl Num for $word {
             type Acc = $acc;
@@ -157,6 +203,10 @@ macro_rules! impl_fixed {
                 a.wrapping_neg()
             }
             #[inline(always)]
+            fn abs(a: $acc) -> $acc {
+                a.wrapping_abs()
+            }
+            #[inline(always)]
             fn requant(a: $acc, k: i32) -> $acc {
                 Self::times_pow2(a, k)
             }
@@ -180,19 +230,22 @@ macro_rules! impl_fixed {
             #[inline]
             fn normalise<const N: usize>(a: [$acc; N], frac: i32) -> Option<([Self; N], i32)> {
                 // One leading-bit search on the OR of the magnitudes (`!x` for x < 0 holds
-                // the bits that differ from the sign), one shift for all.
-                let bits = a.iter().fold(0, |acc, x| acc | (*x ^ (*x >> (<$acc>::BITS - 1))) as $uacc);
-                if bits == 0 && a.iter().all(|x| *x == 0) {
+                // the bits that differ from the sign); each value shifted left until that
+                // bit is the one below the sign (exact: the bits shifted out copy the sign),
+                // then right by a constant to the mantissa's bit M - 1 (the floor).
+                const TOP: u32 = <$acc>::BITS - 1;
+                let bits = a.iter().fold(0, |acc, x| acc | (*x ^ (*x >> TOP)) as $uacc);
+                if a.iter().fold(0, |acc, x| acc | *x) == 0 {
                     return None;
                 }
-                let significant = (<$uacc>::BITS - bits.leading_zeros()) as i32;
-                let shift = significant - mantissa_frac(<Self as Num>::BITS);
+                let zeros = bits.leading_zeros(); // at least 1: the sign bit
+                let to_mantissa = <$acc>::BITS - <$word>::BITS + 1;
                 // A loop, not `a.map`: LLVM kept the map's closure out of line at some sites.
                 let mut m = [0; N];
                 for (out, x) in m.iter_mut().zip(a) {
-                    *out = if shift >= 0 { (x >> shift) as $word } else { (x << -shift) as $word };
+                    *out = ((x << (zeros - 1)) >> to_mantissa) as $word;
                 }
-                Some((m, shift + mantissa_frac(<Self as Num>::BITS) - frac))
+                Some((m, (<$acc>::BITS - zeros) as i32 - frac))
             }
             #[inline(always)]
             fn lead(a: $acc) -> i32 {
@@ -219,10 +272,11 @@ macro_rules! impl_fixed {
             }
             #[inline]
             fn constant(bits: i64, frac: i32) -> Self {
-                // Round to nearest, ties up: (bits + 2^(61 - frac)) >> (62 - frac).
-                let raw =
-                    if frac >= 62 { (bits as $acc) << (frac - 62) } else { (((bits >> (61 - frac)) + 1) >> 1) as $acc };
-                raw as $word
+                $q62(bits, frac)
+            }
+            #[inline(always)]
+            fn table<const T: usize>() -> &'static TableIn<Self, T> {
+                &Tables::<Self, T>::VALUES
             }
             #[inline(always)]
             fn int(i: i32, frac: i32) -> Self {
@@ -261,14 +315,23 @@ macro_rules! impl_fixed {
                 }
             }
         }
+
+        /// A Q62 constant at binary point `frac`, rounded to nearest, ties up:
+        /// `(bits + 2^(61 - frac)) >> (62 - frac)`.
+        const fn $q62(bits: i64, frac: i32) -> $word {
+            let raw =
+                if frac >= 62 { (bits as $acc) << (frac - 62) } else { (((bits >> (61 - frac)) + 1) >> 1) as $acc };
+            raw as $word
+        }
+        tables!($word, $q62);
     };
 }
 
-impl_fixed!(i16, i32, u32, "fx16", divisor: i32, |d| (d != 0).then_some(d as i32),
+impl_fixed!(i16, i32, u32, "fx16", q62_i16, divisor: i32, |d| (d != 0).then_some(d as i32),
     |n, d| n.checked_div(*d).unwrap_or(0) as i16, sqrt: |a| sqrt_u64(a as u64));
-impl_fixed!(i32, i64, u64, "fx32", divisor: Divisor32, |d| divisor32(d),
+impl_fixed!(i32, i64, u64, "fx32", q62_i32, divisor: Divisor32, |d| divisor32(d),
     |n, d| quotient32(n, d), sqrt: |a| sqrt_u64(a));
-impl_fixed!(i64, i128, u128, "fx64", divisor: i128, |d| (d != 0).then_some(d as i128),
+impl_fixed!(i64, i128, u128, "fx64", q62_i64, divisor: i128, |d| (d != 0).then_some(d as i128),
     |n, d| n.checked_div(*d).unwrap_or(0) as i64, sqrt: |a| a.isqrt());
 
 macro_rules! impl_float {
@@ -315,6 +378,10 @@ macro_rules! impl_float {
                 -a
             }
             #[inline(always)]
+            fn abs(a: $raw) -> $raw {
+                a.abs()
+            }
+            #[inline(always)]
             fn requant(a: $raw, _: i32) -> $raw {
                 a
             }
@@ -356,9 +423,12 @@ macro_rules! impl_float {
                 $make
             }
             #[inline(always)]
-            fn constant(bits: i64, _: i32) -> Self {
-                let $v: $raw = $q62(bits);
-                $make
+            fn constant(bits: i64, frac: i32) -> Self {
+                $q62(bits, frac)
+            }
+            #[inline(always)]
+            fn table<const T: usize>() -> &'static TableIn<Self, T> {
+                &Tables::<Self, T>::VALUES
             }
             #[inline(always)]
             fn int(i: i32, _: i32) -> Self {
@@ -382,21 +452,28 @@ macro_rules! impl_float {
                 $make
             }
         }
+        tables!($t, $q62);
     };
 }
 
 /// A Q62 constant as f64.
 #[inline(always)]
-fn q62_f64(bits: i64) -> f64 {
+const fn q62_f64(bits: i64, _: i32) -> f64 {
     bits as f64 * (1.0 / 4_611_686_018_427_387_904.0)
 }
 
 /// A Q62 constant as f32, through Q30 (an i32 converts to f32 in one instruction on
 /// FPU-equipped MCUs, where an i64 or f64 conversion is a software routine).
 #[inline(always)]
-fn q62_f32(bits: i64) -> f32 {
+const fn q62_f32(bits: i64, _: i32) -> f32 {
     let q30 = ((bits >> 31) + 1) >> 1;
     q30 as i32 as f32 * (1.0 / 1_073_741_824.0)
+}
+
+/// [`q62_f32`] for [`F32Fast`].
+#[inline(always)]
+const fn q62_f32fast(bits: i64, frac: i32) -> F32Fast {
+    F32Fast(q62_f32(bits, frac))
 }
 
 /// `x * 2^k` for a small `k` (the pipeline's factors of 2, 1/2 and its exponent-free
@@ -410,13 +487,56 @@ fn pow2_f64(x: f64, k: i32) -> f64 {
     x * f64::from_bits(((k.clamp(-1022, 1023) + 1023) as u64) << 52)
 }
 
+/// `log2 x` of an f32: for a positive normal x, its exponent field k and mantissa m in
+/// [sqrt(1/2), sqrt 2) (x = m 2^k), `k + 2/ln 2 (s + s^3/3 + s^5/5 + s^7/7)` with
+/// `s = (m - 1)/(m + 1)`, |s| <= 0.172: the series' remainder is below 5e-8 (libm's
+/// `log2f`, for every other x, costs twice the instructions).
+#[inline(always)]
+fn log2_f32(x: f32) -> f32 {
+    let bits = x.to_bits();
+    let biased = (bits >> 23) as i32; // sign bit included: negative x is not "normal" here
+    if biased == 0 || biased >= 0xff {
+        return libm::log2f(x);
+    }
+    // Mantissa bits with exponent 0 or -1, whichever puts m in [sqrt(1/2), sqrt 2).
+    let frac = bits & 0x007f_ffff;
+    let high = (frac >= 0x0035_04f3) as i32; // 1.4142135 = 0x3fb504f3
+    let m = f32::from_bits(frac | ((127 - high as u32) << 23));
+    let s = (m - 1.0) / (m + 1.0);
+    let s2 = s * s;
+    const C: f32 = 2.0 * core::f32::consts::LOG2_E;
+    let series = s * (C + s2 * (C / 3.0 + s2 * (C / 5.0 + s2 * (C / 7.0))));
+    (biased - 127 + high) as f32 + series
+}
+
+/// `floor(log2 |x|)` of a float: its biased exponent field when it is a normal number (one
+/// shift), libm's `ilogb` for zero, subnormals, infinities and NaN.
+#[inline(always)]
+fn ilogb_f32(x: f32) -> i32 {
+    let biased = ((x.to_bits() >> 23) & 0xff) as i32;
+    if biased == 0 || biased == 0xff {
+        libm::ilogbf(x)
+    } else {
+        biased - 127
+    }
+}
+#[inline(always)]
+fn ilogb_f64(x: f64) -> i32 {
+    let biased = ((x.to_bits() >> 52) & 0x7ff) as i32;
+    if biased == 0 || biased == 0x7ff {
+        libm::ilogb(x)
+    } else {
+        biased - 1023
+    }
+}
+
 impl_float!(f64, f64, "f64", |x| x, |v| v, sqrt: libm::sqrt, div: |a: f64, b: f64| a / b,
-    log2: libm::log2, pow2: pow2_f64, ilogb: libm::ilogb, q62: q62_f64);
+    log2: libm::log2, pow2: pow2_f64, ilogb: ilogb_f64, q62: q62_f64);
 impl_float!(f32, f32, "f32", |x| x, |v| v, sqrt: libm::sqrtf, div: |a: f32, b: f32| a / b,
-    log2: libm::log2f, pow2: pow2_f32, ilogb: libm::ilogbf, q62: q62_f32);
+    log2: log2_f32, pow2: pow2_f32, ilogb: ilogb_f32, q62: q62_f32);
 impl_float!(F32Fast, f32, "f32fast", |x| x.0, |v| F32Fast(v), sqrt: micromath::F32Ext::sqrt,
     div: |a: f32, b: f32| a * micromath::F32Ext::inv(b), log2: micromath::F32Ext::log2, pow2: pow2_f32,
-    ilogb: libm::ilogbf, q62: q62_f32);
+    ilogb: ilogb_f32, q62: q62_f32fast);
 
 #[cfg(test)]
 mod tests {
@@ -442,6 +562,66 @@ mod tests {
         }
         check(u64::MAX);
     }
+
+    /// The f32 log2 of the lod errs by at most 1.5e-7 of max(|log2 x|, 1) (two units in the last
+    /// place) over every binade (a wrong last series term gives 3.2e-7), and is libm's
+    /// outside the normal positive range.
+    #[test]
+    fn log2_f32_is_close_to_f64() {
+        let mut worst = 0.0f64;
+        for e in -126..128 {
+            for i in 0..4096u32 {
+                let x = f32::from_bits((((e + 127) as u32) << 23) | (i * 2048 + i % 2048));
+                let err = (super::log2_f32(x) as f64 - (x as f64).log2()).abs();
+                worst = worst.max(err / (x as f64).log2().abs().max(1.0));
+            }
+        }
+        assert!(worst < 1.5e-7, "{worst}");
+        for x in [0.0f32, -1.0, 1e-40, f32::INFINITY, f32::NAN] {
+            assert_eq!(super::log2_f32(x).to_bits(), libm::log2f(x).to_bits(), "{x}");
+        }
+    }
+
+    /// `normalise` against its definition, written with the largest magnitude's bit count
+    /// and a shift each way, on edge values and random arrays in every fixed format.
+    macro_rules! normalise_matches_its_definition {
+        ($name:ident, $word:ty, $acc:ty) => {
+            #[test]
+            fn $name() {
+                let m = <$word>::BITS as i32 - 2;
+                let check = |a: [$acc; 3], frac: i32| {
+                    let significant =
+                        a.iter().map(|x| <$acc>::BITS - (*x ^ (*x >> (<$acc>::BITS - 1))).leading_zeros()).max();
+                    let want = significant.filter(|_| a.iter().any(|x| *x != 0)).map(|sig| {
+                        let shift = sig as i32 - m;
+                        let mant = a.map(|x| if shift >= 0 { (x >> shift) as $word } else { (x << -shift) as $word });
+                        (mant, shift + m - frac)
+                    });
+                    assert_eq!(<$word as Num>::normalise(a, frac), want, "{a:?}");
+                };
+                let edges = [0, 1, -1, 2, -2, 3, <$acc>::MAX, <$acc>::MIN, <$acc>::MAX / 3, -(1 << 20), (1 << 20) - 1];
+                for x in edges {
+                    for y in edges {
+                        check([x, y, 0], 7);
+                        check([0, x, y], -3);
+                    }
+                }
+                let mut r = 0x2545_f491_4f6c_dd1du64;
+                for i in 0..20_000 {
+                    let mut next = || {
+                        r ^= r << 13;
+                        r ^= r >> 7;
+                        r ^= r << 17;
+                        (r as $acc) >> (r % <$acc>::BITS as u64)
+                    };
+                    check([next(), next(), next()], i % 64);
+                }
+            }
+        };
+    }
+    normalise_matches_its_definition!(normalise_matches_its_definition_fx16, i16, i32);
+    normalise_matches_its_definition!(normalise_matches_its_definition_fx32, i32, i64);
+    normalise_matches_its_definition!(normalise_matches_its_definition_fx64, i64, i128);
 
     #[test]
     fn normalise_puts_the_largest_in_half_to_one() {

@@ -10,7 +10,6 @@ use crate::eigen::{Exact, Table};
 use crate::face::{Face, FaceAxes};
 use crate::flags::Flags;
 use crate::scalar::Exponent;
-use crate::table::TableConstants;
 use core::cmp::Ordering;
 
 /// The point of the plain outputs lod and step: `|x| < 32` (5 integer bits and a sign).
@@ -366,12 +365,7 @@ pub struct FaceSample<F: Num> {
 /// `|x|` of a word as an accumulator.
 #[inline(always)]
 fn magnitude<F: Num>(x: F) -> F::Acc {
-    let w = F::widen(x);
-    if w < F::ACC_ZERO {
-        F::neg(w)
-    } else {
-        w
-    }
+    F::abs(F::widen(x))
 }
 
 /// `s x` for a table sign s.
@@ -541,12 +535,11 @@ fn eigen<F: Num, E: Effects, V: Eigenvectors>(f: &Block<F, 8>, flags: &mut Flags
 /// T - 1 splits: ceil(log2 T) comparisons).
 #[inline(always)]
 pub fn table_entry<F: Num, const T: usize>(d: F, b2: F) -> usize {
-    let m = m_frac::<F>();
-    let consts = TableConstants::<T>::VALUES;
+    let consts = F::table::<T>();
     let (ad, ab) = (F::narrow(magnitude(d)), F::narrow(magnitude(b2)));
     let passes = |k: usize| {
-        let cos = F::constant(consts.split_cos.get(k).copied().unwrap_or(0), m);
-        let sin = F::constant(consts.split_sin.get(k).copied().unwrap_or(0), m);
+        let cos = consts.split_cos.get(k).copied().unwrap_or(F::ZERO);
+        let sin = consts.split_sin.get(k).copied().unwrap_or(F::ZERO);
         F::mul(ab, cos) > F::mul(ad, sin)
     };
     let (mut lo, mut hi) = (0, T - 1);
@@ -565,10 +558,9 @@ impl<const T: usize> Eigenvectors for Table<T> {
     /// `r1 = (sin, cos)` or `(cos, -sin)` of [`table_entry`] with the sign of alpha.
     #[inline(always)]
     fn major<F: Num>(d: F, b2: F, _q: F) -> [F; 2] {
-        let m = m_frac::<F>();
-        let consts = TableConstants::<T>::VALUES;
+        let consts = F::table::<T>();
         let j = table_entry::<F, T>(d, b2);
-        let (sin, cos) = (F::constant(consts.sin[j], m), F::constant(consts.cos[j], m));
+        let (sin, cos) = (consts.sin.get(j).copied().unwrap_or(F::ZERO), consts.cos.get(j).copied().unwrap_or(F::ZERO));
         let neg = |x: F| F::narrow(F::neg(F::widen(x)));
         let d_nonneg = d >= F::ZERO;
         let negative = (b2 < F::ZERO) == d_nonneg;
@@ -672,10 +664,21 @@ pub fn degenerate<F: Num>(face_size_log2: u32, flags: Flags) -> Footprint<F> {
     }
 }
 
+/// Whether every value is finite (always, in fixed point). A float's `x - x` is exactly 0
+/// when x is finite and NaN otherwise, so one comparison checks a sum of them (two
+/// operations per value, where a finiteness test is three or four on an FPU).
+#[inline(always)]
+fn finite<F: Num>(xs: &[F]) -> bool {
+    if F::Exp::CARRIED {
+        return true;
+    }
+    let zero_or_nan = |x: &F| F::add(F::widen(*x), F::neg(F::widen(*x)));
+    xs.iter().fold(F::ACC_ZERO, |acc, x| F::add(acc, zero_or_nan(x))) == F::ACC_ZERO
+}
+
 /// Whether every value the effect set reads is finite (always, in fixed point).
 #[inline(always)]
 fn inputs_finite<F: Num, E: Effects>(f: &Fragment<F>) -> bool {
-    let finite = |xs: &[F]| xs.iter().fold(true, |ok, x| ok & x.is_finite());
     let mut ok =
         finite(&f.v.m) & finite(&f.dv_dx.m) & finite(&f.dv_dy.m) & finite(&f.n.m) & f.pixel_radius.v().is_finite();
     if E::CURVATURE {
@@ -944,8 +947,12 @@ pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>
 /// value of its sign (NaN: 0) with `saturated`, a non-finite r1 the isotropic (0, 1).
 #[inline(always)]
 fn saturate_overflow<F: Num>(fp: &mut Footprint<F>) {
-    let values = fp.uv.iter().chain(&fp.k.m).chain(&fp.axes.m).chain(&fp.step).chain(core::iter::once(&fp.lod));
-    if values.chain(&fp.major).fold(true, |ok, x| ok & x.is_finite()) {
+    // Written out, not chained iterators: LLVM kept a chain's fold out of line.
+    let [u, v] = fp.uv;
+    let [a, b, c] = fp.k.m;
+    let ([l1, l2], [s1, s2], [r1, r2]) = (fp.axes.m, fp.step, fp.major);
+    let values = [u, v, a, b, c, l1, l2, s1, s2, r1, r2, fp.lod];
+    if finite(&values) {
         return;
     }
     fp.flags.insert(Flags::SATURATED);
