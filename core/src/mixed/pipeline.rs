@@ -512,7 +512,7 @@ fn eigen<F: Num, E: Effects, V: Eigenvectors>(f: &Block<F, 8>, flags: &mut Flags
     } else {
         // det / lambda1^2 for mantissas in [1/2, 1): in (1/2, 2) @M.
         let [ratio] = quotients([F::widen(det.v())], m, lambda1_sq.v(), m, m);
-        let ratio = Block { m: [ratio], e: det.e.plus(-lambda1_sq.e.get()) }.normalised();
+        let ratio = Block { m: [ratio], e: det.e.plus(-lambda1_sq.e.get()) }.halved_below_one();
         let ratio = if ratio.v() < F::ZERO { Real::ZERO } else { ratio };
         if wide::cmp_reals(&ratio, &lambda1_sq) == Ordering::Greater {
             lambda1_sq
@@ -723,9 +723,9 @@ fn assembly<F: Num>(
     aniso: u32,
     flags: &mut Flags,
 ) -> Assembly<F> {
-    let axes = [wide::sqrt(l1sq.wide(0)), wide::sqrt(l2sq.wide(0))];
+    let axes = [wide::sqrt(l1sq), wide::sqrt(l2sq)];
     let (probes_log2, lod, step) = assemble(&axes, major, fs, aniso, flags);
-    Assembly { axes: block_of([axes[0].wide(0), axes[1].wide(0)]), probes_log2, lod, step }
+    Assembly { axes: wide::join(&axes[0], &axes[1]), probes_log2, lod, step }
 }
 
 /// One stage's inputs and outputs, as [`trace`] tells a [`Sink`] (`hdl-tests/INTERFACE.md`

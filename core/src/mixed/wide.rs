@@ -236,6 +236,25 @@ pub fn normalise<F: Num, const N: usize>(terms: [Wide<F>; N]) -> Block<F, N> {
     }
 }
 
+/// Two normalised reals as one block: the one of smaller exponent shifted down to the
+/// other's (floor). The same as normalising their terms together ([`normalise`]), for one
+/// shift.
+#[inline(always)]
+pub fn join<F: Num>(a: &Real<F>, b: &Real<F>) -> Block<F, 2> {
+    if !F::Exp::CARRIED {
+        return Block { m: [a.v(), b.v()], e: F::Exp::ZERO };
+    }
+    let (ea, eb) = (a.e.get(), b.e.get());
+    let down = |x: &Real<F>, by: i32| F::narrow(F::shr(F::widen(x.v()), by as u32));
+    match (a.is_zero(), b.is_zero()) {
+        (true, true) => Block::ZERO,
+        (false, true) => Block { m: [a.v(), F::ZERO], e: a.e },
+        (true, false) => Block { m: [F::ZERO, b.v()], e: b.e },
+        _ if ea >= eb => Block { m: [a.v(), down(b, ea.saturating_sub(eb))], e: a.e },
+        _ => Block { m: [down(a, eb.saturating_sub(ea)), b.v()], e: b.e },
+    }
+}
+
 /// Exact comparison of two nonnegative terms.
 #[inline]
 pub fn cmp<F: Num>(a: &Wide<F>, b: &Wide<F>) -> Ordering {
@@ -260,22 +279,39 @@ pub fn cmp<F: Num>(a: &Wide<F>, b: &Wide<F>) -> Ordering {
     wa.partial_cmp(&wb).unwrap_or(Ordering::Equal)
 }
 
-/// `sqrt` of a nonnegative term as a real, floored: the accumulator brought to the mantissa
-/// range with an even exponent first (exact or floor), so the root keeps the mantissa's
-/// precision.
+/// `sqrt` of a normalised real (as eigen gives lambda^2), floored: the mantissa `m` with an
+/// even exponent first (`m 2^M` at point 2M, or `m 2^(M+1)` for an odd exponent), so the
+/// root keeps the mantissa's precision; it lies in [1/2, 2) at point M, so one conditional
+/// shift normalises it. Zero and negative reals give zero.
 #[inline(always)]
-pub fn sqrt<F: Num>(t: Wide<F>) -> Real<F> {
+pub fn sqrt<F: Num>(r: &Real<F>) -> Real<F> {
     if !F::Exp::CARRIED {
-        return Block { m: [F::sqrt(t.a)], e: F::Exp::ZERO };
+        return Block { m: [F::sqrt(F::widen(r.v()))], e: F::Exp::ZERO };
     }
-    // The value as m 2^(k - M) with m in [1/2, 1); then a radicand at point 2M with an even
-    // exponent: m 2^M (k even) or m 2^(M+1) (k odd), root at point M in [1/2^1.5, 1).
-    let Some(([m], k)) = F::normalise([t.a], t_frac::<F>()) else {
+    if r.v() <= F::ZERO {
         return Block::ZERO;
-    };
-    let k = k.saturating_add(t.e.get());
+    }
+    let k = r.e.get();
     let odd = k & 1;
-    let radicand = F::requant(F::widen(m), m_frac::<F>() + odd);
-    let root = F::sqrt(radicand);
-    Block { m: [root], e: F::Exp::new((k - odd) / 2) }.normalised()
+    let root = F::sqrt(F::requant(F::widen(r.v()), m_frac::<F>() + odd));
+    Block { m: [root], e: F::Exp::new((k - odd) / 2) }.halved_below_one()
+}
+
+impl<F: Num> Real<F> {
+    /// A real whose mantissa lies in [1/2, 2) at point M (or is zero) normalised: halved
+    /// (floor) if it is 1 or more, zero as [`Block::ZERO`]; the same as
+    /// [`Block::normalised`] there, for one comparison.
+    #[inline(always)]
+    pub fn halved_below_one(self) -> Self {
+        let m = self.v();
+        if !F::Exp::CARRIED {
+            self
+        } else if m == F::ZERO {
+            Block::ZERO
+        } else if m >= F::int(1, m_frac::<F>()) {
+            Block { m: [F::narrow(F::shr(F::widen(m), 1))], e: self.e.plus(1) }
+        } else {
+            self
+        }
+    }
 }
