@@ -20,26 +20,72 @@ module fp_assembly #(parameter WB = 32) (
     output [8:0]      flags
 );
     `include "mx_functions.vh"
-    localparam LOD_BITS = (P < 12) ? P : 12;  // pipeline::lod_bits
+    localparam integer LOD_BITS = (P < 12) ? P : 12;  // pipeline::lod_bits
 
-    // Num::log2_mantissa(m, LOD_BITS, P): the squaring recurrence on y = 2m.
-    function [WB-1:0] log2_mantissa;
-        input [WB-1:0] m;
-        reg [A-1:0] y, t, out;
+    // ---- num.rs LOG2_Q30: log2(1 + j/64) in Q30, j = 0..64, computed at elaboration as the
+    // core computes it: the squaring recurrence on y = 1 + j/64 in Q62 (each squaring doubles
+    // log2 y, a carry past 2 is one bit) to 40 bits, rounded to nearest at 30 (entry 64: 1).
+    localparam integer LOG2_INDEX_BITS = 6;  // num.rs LOG2_INDEX_BITS: 64 segments of [1, 2)
+    localparam integer LOG2_SEGMENTS = 1 << LOG2_INDEX_BITS;
+    // 128-bit constants as regs' operands throughout: no integer-sized subexpression to trip
+    // iverilog 11's elaboration-time evaluation of wide constant functions (INTERFACE.md).
+    localparam [127:0] Q62_ONE = 128'd1 << 62, Q62_TWO = 128'd2 << 62, Q40_ONE = 128'd1 << 40;
+    localparam [127:0] Q40_HALF_ULP = 128'd1 << 9;  // rounds Q40 to Q30
+    /* verilator lint_off UNUSEDSIGNAL */
+    function [31:0] log2_q30;
+        input integer j;
+        reg [127:0] y, q40, jj;
         integer b;
         begin
-            y = widen(m);
-            out = -(sext32(1) << P);
-            for (b = 1; b <= LOD_BITS; b = b + 1) begin
-                t = (y * y) >> (M - 1);
-                if (t >= (sext32(1) << M)) begin
-                    y = t >> 1;
-                    out = out + (sext32(1) << (P - b));
-                end else begin
-                    y = t;
+            jj = 0;
+            jj[31:0] = j;
+            y = Q62_ONE + (jj << (62 - LOG2_INDEX_BITS));
+            q40 = 0;
+            if (j == LOG2_SEGMENTS) begin
+                q40 = Q40_ONE;
+            end else begin
+                for (b = 0; b < 40; b = b + 1) begin
+                    y = (y * y) >> 62;
+                    q40 = q40 << 1;
+                    if (y >= Q62_TWO) begin
+                        y = y >> 1;
+                        q40 = q40 | 128'd1;
+                    end
                 end
             end
-            log2_mantissa = out[WB-1:0];
+            q40 = (q40 + Q40_HALF_ULP) >> 10;
+            log2_q30 = q40[31:0];
+        end
+    endfunction
+    /* verilator lint_on UNUSEDSIGNAL */
+    wire [(LOG2_SEGMENTS+1)*32-1:0] log2_table;
+    genvar g;
+    generate
+        for (g = 0; g <= LOG2_SEGMENTS; g = g + 1) begin : log2_entry
+            localparam [31:0] Q30 = log2_q30(g);
+            assign log2_table[g*32 +: 32] = Q30;
+        end
+    endgenerate
+
+    // Num::log2_mantissa(m, LOD_BITS, P) of m in [1/2, 1) @M: t = 2m - 1 @M, the table entry
+    // of t's top LOG2_INDEX_BITS bits and the chord to the next, @Q = P + 8 (table entries
+    // floor-shifted there), minus 1, floored to LOD_BITS fraction bits, @P.
+    localparam integer LQ = P + 8;                   // q
+    localparam integer LOW = M - LOG2_INDEX_BITS;    // bits of t below the index
+    function [WB-1:0] log2_mantissa;
+        input [WB-1:0] m;
+        input [(LOG2_SEGMENTS+1)*32-1:0] tab;
+        reg [A-1:0] t, top, y0, y1, chord, l;
+        reg [LOG2_INDEX_BITS-1:0] i;
+        begin
+            t = (widen(m) << 1) - (sext32(1) << M);
+            top = shr(t, LOW);  // as usize, then min(63): a negative t (no m in [1/2, 1)) gives 63
+            i = (top[A-1:LOG2_INDEX_BITS] != 0) ? {LOG2_INDEX_BITS{1'b1}} : top[LOG2_INDEX_BITS-1:0];
+            y0 = pow2(sext32(tab[i*32 +: 32]), LQ - 30);
+            y1 = pow2(sext32(tab[(i+1)*32 +: 32]), LQ - 30);
+            chord = shr((y1 - y0) * (t & ((sext32(1) << LOW) - 1)), LOW);
+            l = y0 + chord - (sext32(1) << LQ);
+            log2_mantissa = narrow(shr(l, LQ - LOD_BITS) << (P - LOD_BITS));
         end
     endfunction
 
@@ -85,7 +131,7 @@ module fp_assembly #(parameter WB = 32) (
     wire [WB-1:0] lm = arg_major ? r1 : r2;
     wire [31:0] le = arg_major ? s1_e : l2_e;
     wire [WB-1:0] fs_word = int_word(fs32, P);
-    wire [WB-1:0] log2 = int_word(le, P) + log2_mantissa(lm);
+    wire [WB-1:0] log2 = int_word(le, P) + log2_mantissa(lm, log2_table);
     wire above_one = real_cmp(lm, le, one, 1) == 2'b10;
     wire lod_clamped = above_one && ($signed(le) > $signed(fs32 + 1) || $signed(log2) > $signed(fs_word));
     assign lod = !above_one ? {WB{1'b0}} : lod_clamped ? fs_word : log2;

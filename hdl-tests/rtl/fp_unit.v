@@ -95,46 +95,57 @@ module fp_unit #(parameter WB = 32, CURVATURE = 1, BUMP = 1, ROTATION = 1, T = 1
         end
     endgenerate
 
-    // The cube rotation of v_r, its derivatives and (with bump) the bump derivatives.
-    localparam ROTATED = ROTATION ? (BUMP ? 5 : 3) : 0;
-    wire [15*WB-1:0] rot_in_m = {be2_m, be1_m, dry_m, drx_m, ray_m};
-    wire [5*32-1:0] rot_in_e = {be2_e, be1_e, dry_e, drx_e, ray_e};
-    wire [15*WB-1:0] rot_m;
-    wire [5*32-1:0] rot_e;
+    // Step 5: the face of the centre ray, rotated by the cube rotation A when ROTATION, its
+    // inverse major component.
+    wire [3*WB-1:0] ray_a_m;
+    wire [31:0] ray_a_e;
+    wire [2:0] face_c;
+    wire [2*WB-1:0] uv_c;
+    wire [WB-1:0] inv;
+    wire [31:0] inv_e;
+    wire [8:0] f_face;
+    generate
+        if (ROTATION) begin : rotated
+            fp_rotate #(.WB(WB)) rot (.a(a), .x_m(ray_m), .x_e(ray_e), .y_m(ray_a_m), .y_e(ray_a_e));
+        end else begin : unrotated
+            assign {ray_a_m, ray_a_e} = {ray_m, ray_e};
+        end
+    endgenerate
+    fp_face #(.WB(WB)) select (.ray_m(ray_a_m), .ray_e(ray_a_e), .face(face_c), .uv(uv_c), .inv(inv),
+                               .inv_e(inv_e), .flags(f_face));
+
+    // D's columns and (bump) M e1, M e2: each world-space derivative taken to the face, by
+    // P = J0 A formed once (fp_jacobian, decision 41) and y = P x (fp_transform) when
+    // ROTATION, else by J0 x (fp_project).
+    localparam TO_FACE = BUMP ? 4 : 2;
+    wire [12*WB-1:0] world_m = {be2_m, be1_m, dry_m, drx_m};
+    wire [4*32-1:0] world_e = {be2_e, be1_e, dry_e, drx_e};
+    wire [8*WB-1:0] face_m;
+    wire [4*32-1:0] face_e;
+    wire [6*WB-1:0] p;
     genvar r;
     generate
-        for (r = 0; r < 5; r = r + 1) begin : rotation
-            if (r < ROTATED) begin : rotated
-                fp_rotate #(.WB(WB)) rot (.a(a), .x_m(rot_in_m[r*3*WB +: 3*WB]), .x_e(rot_in_e[r*32 +: 32]),
-                                          .y_m(rot_m[r*3*WB +: 3*WB]), .y_e(rot_e[r*32 +: 32]));
-            end else begin : unrotated
-                assign {rot_m[r*3*WB +: 3*WB], rot_e[r*32 +: 32]} = {rot_in_m[r*3*WB +: 3*WB], rot_in_e[r*32 +: 32]};
+        if (ROTATION) begin : jacobian
+            fp_jacobian #(.WB(WB)) jac (.face(face_c), .uv(uv_c), .a(a), .p(p));
+        end else begin : no_jacobian
+            assign p = 0;
+        end
+        for (r = 0; r < 4; r = r + 1) begin : to_face
+            if (r >= TO_FACE) begin : absent
+                assign {face_m[r*2*WB +: 2*WB], face_e[r*32 +: 32]} = 0;
+            end else if (ROTATION) begin : transformed
+                fp_transform #(.WB(WB)) xform (.p(p), .x_m(world_m[r*3*WB +: 3*WB]), .x_e(world_e[r*32 +: 32]),
+                                               .y_m(face_m[r*2*WB +: 2*WB]), .y_e(face_e[r*32 +: 32]));
+            end else begin : projected
+                fp_project #(.WB(WB)) proj (.face(face_c), .uv(uv_c), .x_m(world_m[r*3*WB +: 3*WB]),
+                                            .x_e(world_e[r*32 +: 32]), .y_m(face_m[r*2*WB +: 2*WB]),
+                                            .y_e(face_e[r*32 +: 32]));
             end
         end
     endgenerate
-
-    // Step 5: the face, D's columns and (bump) M e1, M e2.
-    wire [2:0] face_c;
-    wire [2*WB-1:0] uv_c, d0_m, d1_m, me0_m, me1_m;
-    wire [WB-1:0] inv;
-    wire [31:0] inv_e, d0_e, d1_e, me0_e, me1_e;
-    wire [8:0] f_face;
-    fp_face #(.WB(WB)) select (.ray_m(rot_m[0 +: 3*WB]), .ray_e(rot_e[0 +: 32]), .face(face_c), .uv(uv_c), .inv(inv),
-                               .inv_e(inv_e), .flags(f_face));
-    fp_project #(.WB(WB)) proj_d0 (.face(face_c), .uv(uv_c), .x_m(rot_m[3*WB +: 3*WB]), .x_e(rot_e[32 +: 32]),
-                                   .y_m(d0_m), .y_e(d0_e));
-    fp_project #(.WB(WB)) proj_d1 (.face(face_c), .uv(uv_c), .x_m(rot_m[6*WB +: 3*WB]), .x_e(rot_e[64 +: 32]),
-                                   .y_m(d1_m), .y_e(d1_e));
-    generate
-        if (BUMP) begin : bump_proj
-            fp_project #(.WB(WB)) proj_me0 (.face(face_c), .uv(uv_c), .x_m(rot_m[9*WB +: 3*WB]), .x_e(rot_e[96 +: 32]),
-                                            .y_m(me0_m), .y_e(me0_e));
-            fp_project #(.WB(WB)) proj_me1 (.face(face_c), .uv(uv_c), .x_m(rot_m[12*WB +: 3*WB]),
-                                            .x_e(rot_e[128 +: 32]), .y_m(me1_m), .y_e(me1_e));
-        end else begin : no_bump_proj
-            assign {me0_m, me0_e, me1_m, me1_e} = 0;
-        end
-    endgenerate
+    wire [2*WB-1:0] d0_m = face_m[0 +: 2*WB], d1_m = face_m[2*WB +: 2*WB];
+    wire [2*WB-1:0] me0_m = face_m[4*WB +: 2*WB], me1_m = face_m[6*WB +: 2*WB];
+    wire [31:0] d0_e = face_e[0 +: 32], d1_e = face_e[32 +: 32], me0_e = face_e[64 +: 32], me1_e = face_e[96 +: 32];
 
     // Steps 6-10: F, K and its eigen-decomposition, the footprint.
     wire [8*WB-1:0] f_m;

@@ -8,7 +8,7 @@
 // and then, per vector i: drives its inputs from w(k) / e(k), waits #1, calls
 // check("name", k, actual) for every output field, and next_vector; at the end report.
 // STANDALONE = 0 runs the testbench inside a suite (hdl-tests/run): report then raises done
-// instead of ending the simulation.
+// instead of ending the simulation, and a failure is only its closing line (no $fatal).
 
 parameter STANDALONE = 1;
 reg done = 0;
@@ -69,7 +69,10 @@ endtask
 task report;
     begin
         $display("%0s: %0d passed, %0d failed", VECTORS, passed, failed);
-        if (failed != 0 || passed != NVEC) $fatal(1, "%0s: %0d of %0d vectors failed", VECTORS, failed, NVEC);
+        // In a suite a $fatal would end every other testbench before its report (each then
+        // counted as wholly failed): there the closing line is the verdict hdl-tests/run reads.
+        if (STANDALONE && (failed != 0 || passed != NVEC))
+            $fatal(1, "%0s: %0d of %0d vectors failed", VECTORS, failed, NVEC);
         done = 1;
         if (STANDALONE) $finish;
     end

@@ -553,6 +553,15 @@ fn stage_vector<F: RawWord, const T: usize>(stage: &Stage<F>) -> (&'static str, 
             v.face("face", true, *face).words("uv", true, uv, m).block("x", true, x).block("y", false, y);
             "project"
         }
+        Stage::Jacobian { face, uv, a, p: jac } => {
+            v.face("face", true, *face).words("uv", true, uv, m).words("a", true, a.as_flattened(), m);
+            v.words("p", false, jac.as_flattened(), m - 1);
+            "jacobian"
+        }
+        Stage::Transform { p: jac, x, y } => {
+            v.words("p", true, jac.as_flattened(), m - 1).block("x", true, x).block("y", false, y);
+            "transform"
+        }
         Stage::Factor { inv, inv_e, d, rho, m_e, rough, n_len, f } => {
             v.word("inv", true, *inv, m - 1).exponent("inv_e", true, inv_e.get());
             v.block("d0", true, &d[0]).block("d1", true, &d[1]).block("rho", true, rho);

@@ -68,6 +68,8 @@ fn interface(stage: &str) -> Vec<String> {
         "rotate" => vec![words("a", 9), block("x", 3), block("y", 3)],
         "face" => vec![block("ray", 3), names(&["face"]), words("uv", 2), names(&["inv", "inv_e"]), flags],
         "project" => vec![names(&["face"]), words("uv", 2), block("x", 3), block("y", 2)],
+        "jacobian" => vec![names(&["face"]), words("uv", 2), words("a", 9), words("p", 6)],
+        "transform" => vec![words("p", 6), block("x", 3), block("y", 2)],
         "factor" => vec![
             names(&["inv", "inv_e"]),
             block("d0", 2),
@@ -126,10 +128,11 @@ fn files_follow_the_interface() {
         "face",
         "factor",
         "frame",
+        "jacobian",
         "normal",
-        "project",
         "reflect",
         "rotate",
+        "transform",
         "unit",
     ];
     all.sort();
@@ -156,8 +159,10 @@ fn files_follow_the_interface() {
     // Each reflect vector gives one unit vector's worth of derivatives: 2 per fragment.
     let count = |s: &str| files.iter().find(|f| f["stage"] == s).unwrap()["vectors"].as_u64().unwrap();
     assert_eq!(count("derivative"), 2 * count("reflect") - 2 * degenerate_reflections(&out));
-    assert_eq!(count("project"), 4 * count("face"));
-    assert_eq!(count("rotate"), 5 * count("face"));
+    // With rotation only the centre ray is rotated; P = J0 A takes the four derivatives.
+    assert_eq!(count("rotate"), count("face"));
+    assert_eq!(count("jacobian"), count("face"));
+    assert_eq!(count("transform"), 4 * count("face"));
 }
 
 /// Reflect vectors whose ray is zero (fields 7-9, ray.m0-2): no derivative follows them.

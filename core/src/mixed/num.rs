@@ -69,8 +69,9 @@ pub trait Num: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static {
     fn int(i: i32, frac: i32) -> Self;
     /// Whether the value is finite (always, in fixed point).
     fn is_finite(self) -> bool;
-    /// `log2 m` in [-1, 0) for a mantissa `m` in [1/2, 1), floored to `bits` fraction bits,
-    /// by the squaring recurrence on `2m` (fixed; floats compute it), at binary point `frac`.
+    /// `log2 m` in [-1, 0) for a mantissa `m` in [1/2, 1) at binary point `frac`: fixed
+    /// point by the chord of a 64-segment table (at most 4.4e-5 below the value), floored
+    /// to `bits` fraction bits; floats compute it (f32: four series terms).
     fn log2_mantissa(m: Self, bits: u32, frac: i32) -> Self;
     /// The largest value of the sign of `negative`.
     fn saturated(negative: bool) -> Self;
@@ -80,6 +81,41 @@ pub trait Num: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static {
 pub const fn mantissa_frac(bits: i32) -> i32 {
     bits - 2
 }
+
+/// Index bits of the level of detail's log2 table: 64 segments of [1, 2).
+const LOG2_INDEX_BITS: u32 = 6;
+/// Segments of [`LOG2_Q30`].
+const LOG2_SEGMENTS: usize = 1 << LOG2_INDEX_BITS;
+
+/// `log2(1 + j/64)` in Q30, j = 0..=64, rounded to nearest; the chord between neighbours
+/// errs by at most `(1/64)^2 / (8 ln 2)` = 4.4e-5 (below the value: log2 is concave).
+/// Computed at compile time by the squaring recurrence to 40 bits.
+const LOG2_Q30: [i32; LOG2_SEGMENTS + 1] = {
+    let mut table = [0; LOG2_SEGMENTS + 1];
+    let mut j = 0;
+    while j <= LOG2_SEGMENTS {
+        // y = 1 + j/64 in Q62; each squaring doubles log2 y, a carry past 2 is one bit.
+        let mut y = (1i128 << 62) + ((j as i128) << (62 - LOG2_INDEX_BITS));
+        let mut q40 = 0i64;
+        if j == LOG2_SEGMENTS {
+            q40 = 1 << 40;
+        } else {
+            let mut bit = 0;
+            while bit < 40 {
+                y = (y * y) >> 62;
+                q40 <<= 1;
+                if y >= 2 << 62 {
+                    y >>= 1;
+                    q40 |= 1;
+                }
+                bit += 1;
+            }
+        }
+        table[j] = ((q40 + (1 << 9)) >> 10) as i32;
+        j += 1;
+    }
+    table
+};
 
 /// The constants of [`TableConstants`] in one format.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -120,15 +156,17 @@ macro_rules! tables {
     };
 }
 
-/// `floor(sqrt(a))` of a `u64`: on x86-64 the hardware double root, one step from the floor
-/// (its error is below 2^-20), corrected by one comparison each way.
+/// `floor(sqrt(a))` of a `u64` below 2^63 (every caller's radicand is a positive
+/// accumulator of at most 64 bits): on x86-64 the hardware double root, one step from the
+/// floor (its error is below 2^-20), corrected by one comparison each way; below 2^63 the
+/// conversions are the signed ones, one instruction each.
 #[cfg(target_arch = "x86_64")]
 #[inline]
 fn sqrt_u64(a: u64) -> u64 {
-    let r = (libm::sqrt(a as f64) as u64).min(u32::MAX as u64);
+    let r = libm::sqrt(a as i64 as f64) as i64 as u64; // below 2^31.5
     if r * r > a {
         r - 1
-    } else if r < u32::MAX as u64 && (r + 1) * (r + 1) <= a {
+    } else if (r + 1) * (r + 1) <= a {
         r + 1
     } else {
         r
@@ -288,23 +326,19 @@ macro_rules! impl_fixed {
             }
             #[inline]
             fn log2_mantissa(m: Self, bits: u32, frac: i32) -> Self {
-                // log2 m = log2(2m) - 1; each step squares y = 2m in [1, 2) (mantissa point M,
-                // value y/2 in [1/2, 1)): t = y^2 >= 2 gives bit 1 and y = t/2, else bit 0.
+                // log2 m = log2(1 + t) - 1 with t = 2m - 1 in [0, 1) @M: the table entry of
+                // t's top LOG2_INDEX_BITS bits and the chord to the next, @(frac + 8) (the
+                // sum fits the accumulator in every format), floored to `bits`.
                 let mf = mantissa_frac(<Self as Num>::BITS);
-                let mut y = m as $acc;
-                let mut out: $acc = -(1 << frac);
-                let mut bit = 1;
-                while bit <= bits {
-                    let t = (y * y) >> (mf - 1);
-                    if t >= (1 << mf) {
-                        y = t >> 1;
-                        out += 1 << (frac - bit as i32);
-                    } else {
-                        y = t;
-                    }
-                    bit += 1;
-                }
-                out as $word
+                let q = frac + 8;
+                let low = mf - LOG2_INDEX_BITS as i32; // bits of t below the index
+                let t = ((m as $acc) << 1) - (1 << mf);
+                let i = ((t >> low) as usize).min(LOG2_SEGMENTS - 1);
+                let at = |j: usize| Self::times_pow2(LOG2_Q30.get(j).copied().unwrap_or(1 << 30) as $acc, q - 30);
+                let (y0, y1) = (at(i), at(i + 1));
+                let chord = ((y1 - y0) * (t & ((1 << low) - 1))) >> low;
+                let log2 = y0 + chord - (1 << q);
+                ((log2 >> (q - bits as i32)) << (frac - bits as i32)) as $word
             }
             #[inline]
             fn saturated(negative: bool) -> Self {
@@ -542,12 +576,16 @@ impl_float!(F32Fast, f32, "f32fast", |x| x.0, |v| F32Fast(v), sqrt: micromath::F
 mod tests {
     use super::Num;
 
-    /// The root every fixed format uses is the floor root: around every square and at the
-    /// ends of the range (the x86-64 one corrects a hardware double root).
+    /// The root every fixed format uses is the floor root, over its domain (below 2^63):
+    /// around every square and at the ends (the x86-64 one corrects a hardware double root).
     #[test]
     fn sqrt_u64_is_the_floor_root() {
-        let check = |a: u64| assert_eq!(super::sqrt_u64(a), a.isqrt(), "{a}");
-        for r in (0u64..1 << 12).chain((0..4096).map(|i| (1 << 32) - 1 - i)).chain((20..32).map(|k| 1 << k)) {
+        let check = |a: u64| {
+            let a = a.min(i64::MAX as u64);
+            assert_eq!(super::sqrt_u64(a), a.isqrt(), "{a}");
+        };
+        // 3,037,000,499 is the floor root of 2^63 - 1.
+        for r in (0u64..1 << 12).chain((0..4096).map(|i| 3_037_000_499 - i)).chain((20..32).map(|k| 1 << k)) {
             for a in [r * r, (r * r).wrapping_sub(1), r * r + 1, r * r + 2 * r] {
                 check(a);
             }
@@ -557,7 +595,7 @@ mod tests {
             x ^= x << 13;
             x ^= x >> 7;
             x ^= x << 17;
-            check(x);
+            check(x >> 1);
             check(x >> (x % 64));
         }
         check(u64::MAX);
@@ -622,6 +660,29 @@ mod tests {
     normalise_matches_its_definition!(normalise_matches_its_definition_fx16, i16, i32);
     normalise_matches_its_definition!(normalise_matches_its_definition_fx32, i32, i64);
     normalise_matches_its_definition!(normalise_matches_its_definition_fx64, i64, i128);
+
+    /// The fixed log2 against f64: at most 4.4e-5 (the chord) plus one unit of the kept
+    /// bits below it, never above, over every mantissa of fx16 and sweeps of fx32 and fx64.
+    macro_rules! log2_mantissa_is_the_chord {
+        ($name:ident, $word:ty, $step:expr) => {
+            #[test]
+            fn $name() {
+                let (m, p) = (<$word>::BITS as i32 - 2, <$word>::BITS as i32 - 6);
+                let bits = p.min(12) as u32;
+                let mut x: $word = 1 << (m - 1);
+                while x < 1 << m {
+                    let exact = ((x as f64) / (2f64).powi(m)).log2();
+                    let got = <$word as Num>::log2_mantissa(x, bits, p) as f64 / (2f64).powi(p);
+                    let below = exact - got;
+                    assert!((-1e-12..4.4e-5 + (2f64).powi(-(bits as i32))).contains(&below), "{x}: {got} for {exact}");
+                    x += $step;
+                }
+            }
+        };
+    }
+    log2_mantissa_is_the_chord!(log2_mantissa_is_the_chord_fx16, i16, 1);
+    log2_mantissa_is_the_chord!(log2_mantissa_is_the_chord_fx32, i32, 4099);
+    log2_mantissa_is_the_chord!(log2_mantissa_is_the_chord_fx64, i64, 1 << 44 | 12345);
 
     #[test]
     fn normalise_puts_the_largest_in_half_to_one() {

@@ -420,6 +420,36 @@ fn project<F: Num>(s: &FaceSample<F>, x: &Block<F, 3>) -> Block<F, 2> {
     block([row(s_axis, s_sign, s.uv[0]), row(t_axis, t_sign, s.uv[1])], 2 * m, x.e.get())
 }
 
+/// `P = J0 A` (eq. 6 without `1/|r_m|`, after the cube rotation A): row u `s_i A_i -
+/// sgn(r_m) u A_m` (A_i the row of A), likewise v; exact @2M (|.| < 4 for |A| < 2, |u| <=
+/// 1), floored to words @(M-1). Formed once, it takes each derivative in world space to
+/// the face (decision 41): one product per entry, where rotating each first cost a
+/// normalisation more.
+#[inline(always)]
+fn jacobian<F: Num>(s: &FaceSample<F>, a: &[[F; 3]; 3]) -> [[F; 3]; 2] {
+    let m = m_frac::<F>();
+    let FaceAxes { major, s_axis, s_sign, t_axis, t_sign } = s.face.axes();
+    let negate = !s.face.is_negative();
+    let row_of = |i: usize| a.get(i).copied().unwrap_or([F::ZERO; 3]);
+    let am = row_of(major);
+    let row = |axis: usize, sign: i8, coord: F| {
+        let ai = row_of(axis);
+        each3(|j| {
+            let along = signed::<F>(F::requant(F::widen(ai[j]), m), sign);
+            let across = F::mul(coord, am[j]);
+            word::<F>(F::add(along, if negate { F::neg(across) } else { across }), 2 * m, m - 1)
+        })
+    };
+    [row(s_axis, s_sign, s.uv[0]), row(t_axis, t_sign, s.uv[1])]
+}
+
+/// `P x` for P from [`jacobian`]: each row an exact dot product @(2M-1) (|.| < 12),
+/// normalised together.
+#[inline(always)]
+fn transform<F: Num>(p: &[[F; 3]; 2], x: &Block<F, 3>) -> Block<F, 2> {
+    block([dot(&p[0], &x.m), dot(&p[1], &x.m)], 2 * m_frac::<F>() - 1, x.e.get())
+}
+
 /// The bump columns' inputs: J0 (dv_r/dn) e1, J0 (dv_r/dn) e2, and |n_I| (d1, d2, d3).
 struct BumpColumns<F: Num> {
     m_e: [Block<F, 2>; 2],
@@ -745,12 +775,16 @@ pub enum Stage<F: Num> {
     Derivative { v: [F; 3], dv: Block<F, 3>, n: Block<F, 3>, dn: Block<F, 3>, nn: F, vn: F, dr: Block<F, 3> },
     /// Step 7, [`bump_derivative`] of a frame vector w.
     BumpDerivative { v: [F; 3], n: Block<F, 3>, w: [F; 3], vn: F, dr: Block<F, 3> },
-    /// [`rotate`].
+    /// [`rotate`] (the centre ray).
     Rotate { a: [[F; 3]; 3], x: Block<F, 3>, y: Block<F, 3> },
     /// Step 5, [`select_face`].
     Face { ray: Block<F, 3>, sample: FaceSample<F>, flags: Flags },
-    /// [`project`].
+    /// [`project`] (without rotation).
     Project { face: Face, uv: [F; 2], x: Block<F, 3>, y: Block<F, 2> },
+    /// [`jacobian`] (with rotation).
+    Jacobian { face: Face, uv: [F; 2], a: [[F; 3]; 3], p: [[F; 3]; 2] },
+    /// [`transform`] (with rotation).
+    Transform { p: [[F; 3]; 2], x: Block<F, 3>, y: Block<F, 2> },
     /// Steps 6-7, [`factor`]; without bump, `m_e`, `rough` and `n_len` are zero.
     Factor {
         inv: F,
@@ -818,12 +852,24 @@ fn traced_rotate<F: Num, S: Sink<F>>(a: &[[F; 3]; 3], x: &Block<F, 3>, sink: &mu
     y
 }
 
-/// [`project`], told to the sink.
+/// A world-space derivative on the face: [`transform`] by P with rotation, else
+/// [`project`]; told to the sink.
 #[inline(always)]
-fn traced_project<F: Num, S: Sink<F>>(s: &FaceSample<F>, x: &Block<F, 3>, sink: &mut S) -> Block<F, 2> {
-    let y = project(s, x);
-    sink.put(|| Stage::Project { face: s.face, uv: s.uv, x: *x, y });
-    y
+fn traced_to_face<F: Num, E: Effects, S: Sink<F>>(
+    s: &FaceSample<F>,
+    p: &[[F; 3]; 2],
+    x: &Block<F, 3>,
+    sink: &mut S,
+) -> Block<F, 2> {
+    if E::ROTATION {
+        let y = transform(p, x);
+        sink.put(|| Stage::Transform { p: *p, x: *x, y });
+        y
+    } else {
+        let y = project(s, x);
+        sink.put(|| Stage::Project { face: s.face, uv: s.uv, x: *x, y });
+        y
+    }
 }
 
 /// The footprint of one fragment in the mixed pipeline with effect set `E` and eigenvector
@@ -876,30 +922,31 @@ pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>
     if r.ray.is_zero() {
         return degenerate(fs, flags);
     }
-    let mut ray = r.ray;
-    let mut dr = [
+    let dr = [
         traced_derivative::<F, E, S>(&v, &dv_dx, &n, &dn_dx, &r, sink),
         traced_derivative::<F, E, S>(&v, &dv_dy, &n, &dn_dy, &r, sink),
     ];
-    let mut bump = match &fr {
+    let bump = match &fr {
         Some(fr) => Some([traced_bump(&v, &n, &fr.e1, &r, sink), traced_bump(&v, &n, &fr.e2, &r, sink)]),
         None => None,
     };
-    if E::ROTATION {
-        let a = &frag.rotation;
-        ray = traced_rotate(a, &ray, sink);
-        dr = [traced_rotate(a, &dr[0], sink), traced_rotate(a, &dr[1], sink)];
-        if let Some([p, q]) = bump {
-            bump = Some([traced_rotate(a, &p, sink), traced_rotate(a, &q, sink)]);
-        }
-    }
+    let a = &frag.rotation;
+    let ray = if E::ROTATION { traced_rotate(a, &r.ray, sink) } else { r.ray };
     let before = flags;
     let sample = select_face(&ray, &mut flags);
     sink.put(|| Stage::Face { ray, sample, flags: flags.since(before) });
-    let d = [traced_project(&sample, &dr[0], sink), traced_project(&sample, &dr[1], sink)];
+    let p = if E::ROTATION {
+        let p = jacobian(&sample, a);
+        sink.put(|| Stage::Jacobian { face: sample.face, uv: sample.uv, a: *a, p });
+        p
+    } else {
+        [[F::ZERO; 3]; 2]
+    };
+    let d =
+        [traced_to_face::<F, E, S>(&sample, &p, &dr[0], sink), traced_to_face::<F, E, S>(&sample, &p, &dr[1], sink)];
     let columns = match (bump, fr) {
-        (Some([p, q]), Some(fr)) => Some(BumpColumns {
-            m_e: [traced_project(&sample, &p, sink), traced_project(&sample, &q, sink)],
+        (Some([b1, b2]), Some(fr)) => Some(BumpColumns {
+            m_e: [traced_to_face::<F, E, S>(&sample, &p, &b1, sink), traced_to_face::<F, E, S>(&sample, &p, &b2, sink)],
             rough: frag.rough,
             n_len: fr.n_len,
         }),
