@@ -9,23 +9,8 @@ module fp_project #(parameter WB = 32) (
     output [31:0]     y_e
 );
     `include "mx_functions.vh"
-    // Row `axis` (sign s) of J0 x: s x_axis - (r_m > 0 ? u : -u) x_{axis_m}.
-    function [A-1:0] row;
-        input [3*WB-1:0] x;
-        input [1:0] axis;
-        input negative;
-        input [WB-1:0] coord;
-        input [1:0] axis_m;
-        input positive;
-        reg [A-1:0] along, across;
-        begin
-            along = widen(at3(x, axis)) << M;
-            across = mul(coord, at3(x, axis_m));
-            row = (negative ? -along : along) + (positive ? -across : across);
-        end
-    endfunction
     wire [7:0] ax = face_axes(face);  // {major, s_axis, s_negative, t_axis, t_negative}
-    wire [A-1:0] u_row = row(x_m, ax[5:4], ax[3], uv[0 +: WB], ax[7:6], !face[0]);
-    wire [A-1:0] v_row = row(x_m, ax[2:1], ax[0], uv[WB +: WB], ax[7:6], !face[0]);
+    wire [A-1:0] u_row = j0_row(x_m, ax[5:4], ax[3], uv[0 +: WB], ax[7:6], !face[0]);
+    wire [A-1:0] v_row = j0_row(x_m, ax[2:1], ax[0], uv[WB +: WB], ax[7:6], !face[0]);
     mx_normalise #(.WB(WB), .N(2), .FRAC(2 * M)) norm (.a({v_row, u_row}), .e(x_e), .m(y_m), .m_e(y_e));
 endmodule

@@ -239,6 +239,23 @@ function [WB-1:0] at3;
     endcase
 endfunction
 
+// pipeline::j0, one row: s x_axis - (r_m > 0 ? u : -u) x_{axis_m}, exact @2M (J0 x for
+// fp_project, J0 of a column of A for fp_jacobian).
+function [A-1:0] j0_row;
+    input [3*WB-1:0] x;
+    input [1:0] axis;
+    input negative;
+    input [WB-1:0] coord;
+    input [1:0] axis_m;
+    input positive;
+    reg [A-1:0] along, across;
+    begin
+        along = widen(at3(x, axis)) << M;
+        across = mul(coord, at3(x, axis_m));
+        j0_row = (negative ? -along : along) + (positive ? -across : across);
+    end
+endfunction
+
 // wide::cmp_reals of two nonnegative normalised reals (ma, ea), (mb, eb): zero below
 // everything, then by exponent, then by mantissa; {greater, less}.
 function [1:0] real_cmp;

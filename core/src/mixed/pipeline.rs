@@ -405,42 +405,38 @@ fn select_face<F: Num>(r: &Block<F, 3>, flags: &mut Flags) -> FaceSample<F> {
     FaceSample { face, uv: [coord(s_axis, s_sign), coord(t_axis, t_sign)], inv, inv_e: F::Exp::new(-r.e.get()) }
 }
 
-/// `J0 x` (eq. 6 without `1/|r_m|`): row u `s_i x_i - sgn(r_m) u x_m`, likewise v, exact
-/// @2M (|.| <= 2), normalised together.
+/// `J0 x` (eq. 6 without `1/|r_m|`) of mantissas x: row u `s_i x_i - sgn(r_m) u x_m`,
+/// likewise v, exact @2M (|.| < 2 |x|).
 #[inline(always)]
-fn project<F: Num>(s: &FaceSample<F>, x: &Block<F, 3>) -> Block<F, 2> {
+fn j0<F: Num>(s: &FaceSample<F>, x: &[F; 3]) -> [F::Acc; 2] {
     let m = m_frac::<F>();
     let FaceAxes { major, s_axis, s_sign, t_axis, t_sign } = s.face.axes();
     let negate = !s.face.is_negative();
+    let at = |i: usize| x.get(i).copied().unwrap_or(F::ZERO);
     let row = |axis: usize, sign: i8, coord: F| {
-        let along = signed::<F>(F::requant(F::widen(x.at(axis)), m), sign);
-        let across = F::mul(coord, x.at(major));
+        let along = signed::<F>(F::requant(F::widen(at(axis)), m), sign);
+        let across = F::mul(coord, at(major));
         F::add(along, if negate { F::neg(across) } else { across })
     };
-    block([row(s_axis, s_sign, s.uv[0]), row(t_axis, t_sign, s.uv[1])], 2 * m, x.e.get())
+    [row(s_axis, s_sign, s.uv[0]), row(t_axis, t_sign, s.uv[1])]
 }
 
-/// `P = J0 A` (eq. 6 without `1/|r_m|`, after the cube rotation A): row u `s_i A_i -
-/// sgn(r_m) u A_m` (A_i the row of A), likewise v; exact @2M (|.| < 4 for |A| < 2, |u| <=
-/// 1), floored to words @(M-1). Formed once, it takes each derivative in world space to
-/// the face (decision 41): one product per entry, where rotating each first cost a
-/// normalisation more.
+/// `J0 x` of a block, normalised together (|.| <= 2 @2M).
+#[inline(always)]
+fn project<F: Num>(s: &FaceSample<F>, x: &Block<F, 3>) -> Block<F, 2> {
+    block(j0(s, &x.m), 2 * m_frac::<F>(), x.e.get())
+}
+
+/// `P = J0 A` (eq. 6 without `1/|r_m|`, after the cube rotation A): column j is J0 of A's
+/// column j, exact @2M (|.| < 4 for |A| < 2, |u| <= 1), floored to words @(M-1). Formed
+/// once, it takes each derivative in world space to the face (decision 41): one product
+/// per entry, where rotating each first cost a normalisation more.
 #[inline(always)]
 fn jacobian<F: Num>(s: &FaceSample<F>, a: &[[F; 3]; 3]) -> [[F; 3]; 2] {
     let m = m_frac::<F>();
-    let FaceAxes { major, s_axis, s_sign, t_axis, t_sign } = s.face.axes();
-    let negate = !s.face.is_negative();
-    let row_of = |i: usize| a.get(i).copied().unwrap_or([F::ZERO; 3]);
-    let am = row_of(major);
-    let row = |axis: usize, sign: i8, coord: F| {
-        let ai = row_of(axis);
-        each3(|j| {
-            let along = signed::<F>(F::requant(F::widen(ai[j]), m), sign);
-            let across = F::mul(coord, am[j]);
-            word::<F>(F::add(along, if negate { F::neg(across) } else { across }), 2 * m, m - 1)
-        })
-    };
-    [row(s_axis, s_sign, s.uv[0]), row(t_axis, t_sign, s.uv[1])]
+    let columns = each3(|j| j0(s, &each3(|i| a[i][j])));
+    let entry = |row: usize, j: usize| word::<F>(columns[j][row], 2 * m, m - 1);
+    [each3(|j| entry(0, j)), each3(|j| entry(1, j))]
 }
 
 /// `P x` for P from [`jacobian`]: each row an exact dot product @(2M-1) (|.| < 12),
