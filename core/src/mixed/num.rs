@@ -564,12 +564,25 @@ fn ilogb_f64(x: f64) -> i32 {
     }
 }
 
+/// f32fast's quotient: `a` times micromath's bit-trick reciprocal of `b` (its sign carried by
+/// the wrapping subtraction), and the exact quotient where the trick has no answer:
+/// |b| >= 2^127, infinities and NaN.
+#[inline(always)]
+fn fast_div_f32(a: f32, b: f32) -> f32 {
+    let bits = b.to_bits();
+    if bits & 0x7fff_ffff >= 0x7f00_0000 {
+        a / b
+    } else {
+        a * f32::from_bits(0x7f00_0000u32.wrapping_sub(bits))
+    }
+}
+
 impl_float!(f64, f64, "f64", |x| x, |v| v, sqrt: libm::sqrt, div: |a: f64, b: f64| a / b,
     log2: libm::log2, pow2: pow2_f64, ilogb: ilogb_f64, q62: q62_f64);
 impl_float!(f32, f32, "f32", |x| x, |v| v, sqrt: libm::sqrtf, div: |a: f32, b: f32| a / b,
     log2: log2_f32, pow2: pow2_f32, ilogb: ilogb_f32, q62: q62_f32);
 impl_float!(F32Fast, f32, "f32fast", |x| x.0, |v| F32Fast(v), sqrt: micromath::F32Ext::sqrt,
-    div: |a: f32, b: f32| a * micromath::F32Ext::inv(b), log2: micromath::F32Ext::log2, pow2: pow2_f32,
+    div: fast_div_f32, log2: micromath::F32Ext::log2, pow2: pow2_f32,
     ilogb: ilogb_f32, q62: q62_f32fast);
 
 #[cfg(test)]

@@ -527,10 +527,10 @@ fn eigen<F: Num, E: Effects, V: Eigenvectors>(f: &Block<F, 8>, flags: &mut Flags
     let minor = |i: usize, j: usize| F::add(F::mul(u[i], v[j]), F::neg(F::mul(u[j], v[i])));
     let det = if E::BUMP {
         let mn: Block<F, 6> =
-            block([minor(0, 1), minor(0, 2), minor(0, 3), minor(1, 2), minor(1, 3), minor(2, 3)], 2 * m, 2 * f.e.get());
+            block([minor(0, 1), minor(0, 2), minor(0, 3), minor(1, 2), minor(1, 3), minor(2, 3)], 2 * m, ke.get());
         real(dot(&mn.m, &mn.m), mn.e.add(mn.e))
     } else {
-        let mn: Real<F> = block([minor(0, 1)], 2 * m, 2 * f.e.get());
+        let mn: Real<F> = block([minor(0, 1)], 2 * m, ke.get());
         real(F::mul(mn.v(), mn.v()), mn.e.add(mn.e))
     };
     let lambda2_sq = if lambda1_sq.is_zero() {
