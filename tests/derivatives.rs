@@ -3,19 +3,33 @@
 //! the bump's own curvature.
 
 use crate::support::{config, fragments};
-use footprint_core::{Curved, EffectSet, Exact};
-use footprint_sim::convert::{self, HostScalar};
+use footprint_core::mixed::pipeline::Stage;
+use footprint_core::mixed::wide::m_frac;
+use footprint_core::mixed::Block;
+use footprint_core::{Curved, EffectSet, Exact, Exponent};
+use footprint_sim::convert::{self, HostNum};
 use footprint_sim::formats::Format;
 use footprint_sim::fragment::FragmentF64;
 use footprint_sim::reference;
 use glam::DVec3;
 use proptest::prelude::*;
 
-/// The core's D columns (dv/dx and dv/dy of u and v), with its face.
-fn core_d<S: HostScalar>(f: &FragmentF64) -> (u8, [[f64; 2]; 2]) {
-    let (frag, _) = convert::fragment::<S>(f);
-    let t = footprint_core::trace::<S, Curved, Exact>(&frag);
-    (t.face.face.code(), [convert::values(&t.d[0]), convert::values(&t.d[1])])
+/// The core's D columns (dv/dx and dv/dy of u and v), with its face: the factor stage's
+/// `J0 dv_r` times its `1/|r_m|` (@(M-1)).
+fn core_d<F: HostNum>(f: &FragmentF64) -> (u8, [[f64; 2]; 2]) {
+    let stages = crate::support::stages::<F, Curved, Exact>(f);
+    let face = stages.iter().find_map(|s| match s {
+        Stage::Face { sample, .. } => Some(sample.face.code()),
+        _ => None,
+    });
+    let factor = stages.iter().find_map(|s| match s {
+        Stage::Factor { inv, inv_e, d, .. } => Some((*inv, *inv_e, *d)),
+        _ => None,
+    });
+    let (Some(face), Some((inv, inv_e, d))) = (face, factor) else { return (6, [[0.0; 2]; 2]) };
+    let inv = libm::scalbn(inv.to_f64(m_frac::<F>() - 1), inv_e.get());
+    let column = |b: &Block<F, 2>| convert::values(b).map(|x| x * inv);
+    (face, [column(&d[0]), column(&d[1])])
 }
 
 /// (u, v) of the reflected ray at v + s dv, n + s dn, on the centre ray's face.
@@ -42,7 +56,7 @@ fn d_matches_finite_differences(format: Format) {
     let config = config(200);
     let effects = EffectSet { curvature: true, bump: false, rotation: false };
     proptest!(config, |(f in fragments(effects))| {
-        let (face, d) = footprint_sim::with_format!(format, S => core_d::<S>(&f));
+        let (face, d) = footprint_sim::with_format!(format, F => core_d::<F>(&f));
         let h = 1e-4;
         for (col, (dv, dn)) in [(f.dv_dx, f.dn_dx), (f.dv_dy, f.dn_dy)].into_iter().enumerate() {
             // Never difference across a face change (method.md 3.2).

@@ -1,7 +1,6 @@
 //! Each flag of method.md 2b, raised in every format with its defined output.
 
 use crate::support::{self, assert_well_formed, fragment};
-use footprint_core::math::{self, Block};
 use footprint_core::Flags;
 use footprint_sim::bounds::bounds;
 use footprint_sim::formats::{Format, TableMode};
@@ -19,18 +18,11 @@ fn degenerate(format: Format) {
     bumped.bump = Some(BumpF64 { h: DVec3::X, b: [0.5, 0.0], rough: [0.1, 0.0, 0.1] });
     for f in [fragment([1.0, 2.0, -3.0], [0.0; 3]), fragment([0.0; 3], [0.0, 0.0, 1.0]), bumped] {
         let fp = support::core(&f, format);
-        // face +z, uv 0, K 0, axes 0, r1 (0, 1), N 1, lod log2(512) = 9 (saturates without
-        // an integer bit).
+        // face +z, uv 0, K 0, axes 0, r1 (0, 1), N 1, lod log2(512) = 9.
         assert_eq!((fp.face, fp.uv, fp.k, fp.axes, fp.probes), (4, [0.0; 2], [0.0; 3], [0.0; 2], 1), "{fp:?}");
         assert_eq!(fp.major[0], 0.0);
         assert!(fp.major[1] > 0.999, "{:?}", fp.major);
-        if format.plain_max() < 9.0 {
-            // lod 9 does not fit: the largest value, flagged.
-            assert_eq!(fp.flags, (Flags::DEGENERATE | Flags::SATURATED).0);
-            assert!(fp.lod < format.plain_max() && fp.lod > format.plain_max() - 0.01, "{}", fp.lod);
-        } else {
-            assert_eq!((fp.lod, fp.flags), (9.0, Flags::DEGENERATE.0));
-        }
+        assert_eq!((fp.lod, fp.flags), (9.0, Flags::DEGENERATE.0));
     }
 }
 
@@ -109,10 +101,7 @@ fn aniso_clamped(format: Format) {
     assert!(has(&fp, Flags::ANISO_CLAMPED), "{fp:?}");
     assert_eq!(fp.probes, 16);
     // Ratio 64 / (1/64 * 256) ... L1 = 256 texels, L2 = 4: ratio 64 > 16; lod = log2(16).
-    if format != Format::I1f15 {
-        let want = 4.0;
-        assert!((fp.lod - want).abs() <= 1e-2, "lod {}", fp.lod);
-    }
+    assert!((fp.lod - 4.0).abs() <= 1e-2, "lod {}", fp.lod);
 }
 
 /// Lod clamped: a footprint wider than the face gives lod = log2(face_size).
@@ -122,11 +111,7 @@ fn lod_clamped(format: Format) {
     f.dv_dy = DVec3::new(0.0, 4.0, 0.0);
     let fp = support::core(&f, format);
     assert!(has(&fp, Flags::LOD_CLAMPED), "{fp:?}");
-    if format.plain_max() >= 9.0 {
-        assert_eq!(fp.lod, 9.0);
-    } else {
-        assert!(has(&fp, Flags::SATURATED));
-    }
+    assert_eq!(fp.lod, 9.0);
     assert_well_formed(&fp, &f, format, "lod_clamped");
 }
 
@@ -140,22 +125,18 @@ fn saturated(format: Format) {
     assert!(fp.lod.is_finite());
 }
 
-/// div_guard: unreachable through the pipeline (every divisor is guarded); the guarded
-/// division itself gives the saturated numerator sign, 0 for 0/0, and the flag.
+/// div_guard: unreachable through the pipeline (every divisor is positive by a guard before
+/// it, decision 42): raised by no hard case nor any fragment of the other flag tests.
 fn div_guard(format: Format) {
-    fn check<S: footprint_sim::convert::HostScalar>() {
-        let mut flags = Flags::NONE;
-        let zero = Block::<S, 1>::ZERO;
-        let one = math::int_real::<S>(1);
-        let q = math::div(one.term(0), &zero, &mut flags);
-        assert!(flags.contains(Flags::DIV_GUARD) && q.m() > S::ZERO);
-        let q = math::div(one.term(0).neg(), &zero, &mut flags);
-        assert!(q.m() < S::ZERO);
-        let mut flags = Flags::NONE;
-        let q = math::div(zero.term(0), &zero, &mut flags);
-        assert!(flags.contains(Flags::DIV_GUARD) && q.m() == S::ZERO);
+    let mut f = fragment([0.0, 0.0, -1e-300], [0.0, 0.0, 1.0]);
+    f.dv_dx = DVec3::new(1e300, 0.0, 0.0);
+    let cases = footprint_sim::hard::cases().into_iter().map(|c| c.fragment);
+    for f in cases.chain([f, fragment([1.0, 2.0, -3.0], [0.0; 3]), fragment([0.0; 3], [0.0, 0.0, 1.0])]) {
+        for mode in TableMode::ALL {
+            let fp = support::core_with(&f, format, mode);
+            assert!(!has(&fp, Flags::DIV_GUARD), "{f:?}: {fp:?}");
+        }
     }
-    footprint_sim::with_format!(format, S => check::<S>());
 }
 
 crate::format_tests!(

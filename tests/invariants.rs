@@ -3,32 +3,39 @@
 //! normal, and power-of-two scaling of an input group changes no bit.
 
 use crate::support::{config, effect_sets, fragments};
-use footprint_core::{Exact, Fragment, Full};
-use footprint_sim::convert::{self, HostScalar};
+use footprint_core::mixed::pipeline::Stage;
+use footprint_core::mixed::{self, Block};
+use footprint_core::{Exact, Full};
+use footprint_sim::convert::{self, HostNum};
 use footprint_sim::formats::{self, Format, TableMode};
 use footprint_sim::fragment::FragmentF64;
 use proptest::prelude::*;
 
 /// cos of the angle between v_r and n_mod against that between -v and n_mod (eq. 4 keeps
 /// it), from the core's own trace in format S.
-fn reflection_angles<S: HostScalar>(f: &FragmentF64) -> (f64, f64) {
-    let (frag, _) = convert::fragment::<S>(f);
-    let t = footprint_core::trace::<S, Full, Exact>(&frag);
-    let vec = |b: &footprint_core::math::Vec3<S>| glam::DVec3::from_array(convert::values(b));
-    let (r, n, v) = (vec(&t.reflection.ray), vec(&t.normal), vec(&t.input.v));
+fn reflection_angles<F: HostNum>(f: &FragmentF64) -> (f64, f64) {
+    let stages = crate::support::stages::<F, Full, Exact>(f);
+    let Some((v, n, ray)) = stages.iter().find_map(|s| match s {
+        Stage::Reflect { v, n, reflection, .. } => Some((*v, *n, reflection.ray)),
+        _ => None,
+    }) else {
+        return (f64::NAN, 0.0);
+    };
+    let vec = |b: &Block<F, 3>| glam::DVec3::from_array(convert::values(b));
+    let (r, n, v) = (vec(&ray), vec(&n), vec(&Block::new(v, 0)));
     (r.normalize().dot(n.normalize()), -v.normalize().dot(n.normalize()))
 }
 
 fn reflection_keeps_angle(format: Format) {
     // Resolution of the format's mantissas, amplified by the few roundings of eq. 4.
     let tol = match format {
-        Format::F64 => 1e-12,
-        Format::F32 | Format::I8f24 | Format::F32fast => 1e-4,
-        Format::I32f32 => 1e-8,
-        _ => 2e-3,
+        Format::F64 | Format::Fx64 => 1e-12,
+        Format::F32 | Format::F32fast => 1e-4,
+        Format::Fx32 => 1e-7,
+        Format::Fx16 => 2e-3,
     };
     proptest!(config(200), |(f in fragments(footprint_core::EffectSet::FULL))| {
-        let (got, want) = footprint_sim::with_format!(format, S => reflection_angles::<S>(&f));
+        let (got, want) = footprint_sim::with_format!(format, F => reflection_angles::<F>(&f));
         prop_assert!((got - want).abs() <= tol, "cos {got} vs {want}");
     });
 }
@@ -45,7 +52,7 @@ fn outputs_are_well_formed(format: Format) {
 }
 
 /// Scaling the group (v, dv/dx, dv/dy) or (n, dn/dx, dn/dy) by 2^k gives the same bits.
-fn group_scaling_changes_no_bit<S: HostScalar>(f: &FragmentF64, kv: i32, kn: i32) -> bool {
+fn group_scaling_changes_no_bit<F: HostNum>(f: &FragmentF64, kv: i32, kn: i32) -> bool {
     let mut g = *f;
     let (sv, sn) = (2f64.powi(kv), 2f64.powi(kn));
     g.v *= sv;
@@ -55,15 +62,15 @@ fn group_scaling_changes_no_bit<S: HostScalar>(f: &FragmentF64, kv: i32, kn: i32
     g.dn_dx *= sn;
     g.dn_dy *= sn;
     let run = |f: &FragmentF64| {
-        let (frag, _): (Fragment<S>, _) = convert::fragment::<S>(f);
-        footprint_core::footprint::<S, Full, Exact>(&frag)
+        let (frag, _) = convert::fragment::<F>(f);
+        mixed::footprint::<F, Full, Exact>(&frag)
     };
     run(f) == run(&g)
 }
 
 fn power_of_two_scaling_is_exact(format: Format) {
     proptest!(config(200), |(f in fragments(footprint_core::EffectSet::FULL), kv in -60i32..60, kn in -60i32..60)| {
-        let same = footprint_sim::with_format!(format, S => group_scaling_changes_no_bit::<S>(&f, kv, kn));
+        let same = footprint_sim::with_format!(format, F => group_scaling_changes_no_bit::<F>(&f, kv, kn));
         prop_assert!(same);
     });
 }

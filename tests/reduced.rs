@@ -1,37 +1,31 @@
 //! A reduced pipeline gives the same bits as the full one on neutral inputs (b = 0, zero
-//! roughness, h not parallel to n, identity rotation, dn = 0): the effects switched off at
-//! compile time change nothing but the work done. I1F15 cannot hold the identity's 1.0, so
-//! its rotation is not neutral and is left out of its comparison.
+//! roughness, h not parallel to n, dn = 0): the effects switched off at compile time change
+//! nothing but the work done. An identity rotation is not neutral since decision 41: with
+//! rotation the face Jacobian `P = J0 A` is rounded to words @(M-1), where the pipeline
+//! without rotation projects with `J0` exactly (decision 42).
 
 use crate::support::{config, fragments};
-use footprint_core::math::Block;
-use footprint_core::{Aperture, EffectSet, Exact, Fragment, Table, With};
-use footprint_sim::convert::{self, HostScalar};
+use footprint_core::mixed::{self, Block};
+use footprint_core::{Aperture, EffectSet, Exact, Table, With};
+use footprint_sim::convert::{self, HostNum};
 use footprint_sim::formats::Format;
 use footprint_sim::fragment::FragmentF64;
 use proptest::prelude::*;
 
-fn neutral<S: HostScalar>(f: &FragmentF64, rotation: bool) -> bool {
-    let (aperture, _): (Fragment<S>, _) = convert::fragment::<S>(f);
+fn neutral<F: HostNum>(f: &FragmentF64) -> bool {
+    let (aperture, _) = convert::fragment::<F>(f);
     let mut full = aperture;
     let mut flags = footprint_core::Flags::NONE;
-    // h perpendicular to n, no slope, no roughness, dn = 0, identity rotation.
+    // h perpendicular to n, no slope, no roughness, dn = 0.
     full.h = convert::block(f.n.normalize().any_orthonormal_vector().to_array(), &mut flags);
     full.b = Block::ZERO;
     full.rough = Block::ZERO;
     full.dn_dx = Block::ZERO;
     full.dn_dy = Block::ZERO;
-    let one = S::from_f64(1.0).0;
-    let zero = S::from_f64(0.0).0;
-    full.rotation = [[one, zero, zero], [zero, one, zero], [zero, zero, one]];
-    let reduced = footprint_core::footprint::<S, Aperture, Table<10>>(&aperture);
-    let same_table = if rotation {
-        footprint_core::footprint::<S, With<true, true, true>, Table<10>>(&full) == reduced
-    } else {
-        footprint_core::footprint::<S, With<true, true, false>, Table<10>>(&full) == reduced
-    };
-    let exact_a = footprint_core::footprint::<S, Aperture, Exact>(&aperture);
-    let exact_f = footprint_core::footprint::<S, With<true, true, false>, Exact>(&full);
+    let reduced = mixed::footprint::<F, Aperture, Table<10>>(&aperture);
+    let same_table = mixed::footprint::<F, With<true, true, false>, Table<10>>(&full) == reduced;
+    let exact_a = mixed::footprint::<F, Aperture, Exact>(&aperture);
+    let exact_f = mixed::footprint::<F, With<true, true, false>, Exact>(&full);
     if !(same_table && exact_a == exact_f) {
         eprintln!("aperture {:?}\nfull     {:?}", exact_a, exact_f);
     }
@@ -39,18 +33,16 @@ fn neutral<S: HostScalar>(f: &FragmentF64, rotation: bool) -> bool {
 }
 
 fn reduced_pipeline_is_bit_identical(format: Format) {
-    let config = config(200);
-    let rotation = format != Format::I1f15;
-    proptest!(config, |(f in fragments(EffectSet::default()))| {
-        let same = footprint_sim::with_format!(format, S => neutral::<S>(&f, rotation));
+    proptest!(config(200), |(f in fragments(EffectSet::default()))| {
+        let same = footprint_sim::with_format!(format, F => neutral::<F>(&f));
         prop_assert!(same);
     });
 }
 
-/// The fragment proptest found (committed in reduced.proptest-regressions, kept here so it
-/// runs wherever the file is not found): in I4F12 a derivative of the ray floors to a
-/// mantissa of -1, which a renormalisation by magnitude shifted once more, so the identity
-/// rotation lost a bit (decision 36).
+/// The fragment proptest found in the pipeline decision 42 replaced (committed in
+/// reduced.proptest-regressions, kept here so it runs wherever the file is not found): a
+/// derivative of the ray floored to a mantissa of -1, which a renormalisation by magnitude
+/// shifted once more (decision 36).
 fn floored_to_minus_one(format: Format) {
     let mut f = FragmentF64::new(
         glam::DVec3::new(17.32898648030619, -52.155667705801164, 22.681156724245724),
@@ -61,8 +53,7 @@ fn floored_to_minus_one(format: Format) {
     f.face_size = 64;
     f.max_aniso = 1;
     f.pixel_radius = 1.0656733751754843;
-    let rotation = format != Format::I1f15;
-    assert!(footprint_sim::with_format!(format, S => neutral::<S>(&f, rotation)));
+    assert!(footprint_sim::with_format!(format, F => neutral::<F>(&f)));
 }
 
 crate::format_tests!(reduced_pipeline_is_bit_identical, floored_to_minus_one);

@@ -74,15 +74,36 @@ pub(crate) fn within_bounds(
     Ok(())
 }
 
+/// One fragment well formed and within `format`'s bounds of the reference
+/// ([`within_bounds`]), except where the footprint vanishes: under a thousandth of a texel
+/// only rounding is left (the paraboloid seen from its focus).
+fn check(f: &FragmentF64, format: Format) -> Result<(), TestCaseError> {
+    let r = reference::footprint(f);
+    let fp = support::core(f, format);
+    assert_well_formed(&fp, f, format, format.name());
+    let Some(b) = bounds(format) else { return Ok(()) };
+    let texel = 2.0 / f.face_size as f64;
+    if r.axes[0] < 1e-3 * texel {
+        return Ok(());
+    }
+    within_bounds(f, &r, &fp, &b, format.resolution())
+}
+
 fn agrees_with_reference(format: Format) {
-    let config = support::config(400);
-    proptest!(config, |(f in effect_sets().prop_flat_map(fragments))| {
-        let r = reference::footprint(&f);
-        let fp = support::core(&f, format);
-        assert_well_formed(&fp, &f, format, format.name());
-        let Some(b) = bounds(format) else { return Ok(()) };
-        within_bounds(&f, &r, &fp, &b, format.resolution())?;
+    proptest!(support::config(400), |(f in effect_sets().prop_flat_map(fragments))| {
+        check(&f, format)?;
     });
+}
+
+/// The hard cases of method.md section 3 (grazing rays, cube edges and corners, extreme
+/// anisotropy, tiny and huge footprints, near-parallel h): outputs well formed, and within
+/// bounds where the format holds the case.
+fn hard_cases_stay_within_bounds(format: Format) {
+    for case in footprint_sim::hard::cases() {
+        if let Err(e) = check(&case.fragment, format) {
+            panic!("{}: {e}", case.case);
+        }
+    }
 }
 
 /// The core issue's worked example, every format within its bounds of the printed values.
@@ -107,7 +128,7 @@ fn core_issue_example(format: Format) {
     assert_eq!((fp.probes, fp.lod, fp.flags), (2, 0.0, 0));
 }
 
-/// The study's accuracy measure on a small corpus: the generic core at f64 with exact
+/// The study's accuracy measure on a small corpus: the core at f64 with exact
 /// eigenvectors has no lod or angle error; the table of 10 errs by at most 2.5 degrees.
 #[test]
 fn study_measures_table_and_format_errors() {
@@ -119,8 +140,8 @@ fn study_measures_table_and_format_errors() {
     assert!(exact.lod[0] < 1e-9 && exact.angle[1] < 1e-6 && exact.face_mismatches == 0, "{exact:?}");
     let table = accuracy(&frags, Format::F64, TableMode::Table(10));
     assert!(table.angle[1] <= 2.5 + 1e-6 && table.angle[1] > 1.5, "{table:?}");
-    let coarse = accuracy(&frags, Format::I4f12, TableMode::Exact);
+    let coarse = accuracy(&frags, Format::Fx16, TableMode::Exact);
     assert!(coarse.lod[0] > exact.lod[0] && coarse.k_rel_p99 > 1e-4, "{coarse:?}");
 }
 
-crate::format_tests!(agrees_with_reference, core_issue_example);
+crate::format_tests!(agrees_with_reference, hard_cases_stay_within_bounds, core_issue_example);

@@ -55,8 +55,8 @@ fn core_matches_reference_in_quality() {
     use footprint_sim::formats::{Format, TableMode};
     for (w, run) in runs() {
         let r = psnr(run, Method::Reference);
-        let exact = psnr(run, Method::Core(Format::I16f16, TableMode::Exact));
-        let table = psnr(run, Method::Core(Format::I16f16, TableMode::Table(10)));
+        let exact = psnr(run, Method::Core(Format::Fx32, TableMode::Exact));
+        let table = psnr(run, Method::Core(Format::Fx32, TableMode::Table(10)));
         let name = &w.scene.name;
         assert!((exact - r).abs() < 0.3 || exact > 50.0, "{name}: core {exact:.2} vs reference {r:.2}");
         assert!(table > r.min(50.0) - 3.0, "{name}: table of 10 {table:.2} vs exact {r:.2}");

@@ -81,8 +81,9 @@ fn grazing(format: Format) {
 /// wins and no flag is raised. The reference agrees.
 fn face_edges(format: Format) {
     proptest!(config(64), |(a in -0.9..0.9f64, units in -4i32..=4, corner in any::<bool>(), mode in 0..5usize)| {
-        // (1 + d)/2 is exact in a block mantissa: d is a multiple of twice the resolution.
-        let d = 2.0 * units as f64 * format.resolution();
+        // (1 + d)/2 is exact in a block mantissa and in the f64 input: d is a multiple of
+        // twice the coarser of the two resolutions.
+        let d = 2.0 * units as f64 * format.resolution().max(f64::EPSILON);
         let y = if corner { 1.0 } else { a };
         let f = FragmentF64::new(DVec3::new(1.0 + d, y, -1.0), DVec3::Z);
         let fp = check(&f, format, MODES[mode], "edge")?;
@@ -235,7 +236,7 @@ fn clamps_from_both_sides(format: Format) {
         g.dv_dy = DVec3::new(-s, c, 0.0) * 512.0 * side * texel;
         let gp = check(&g, format, MODES[mode], "lod clamp")?;
         prop_assert_eq!(Flags(gp.flags).contains(Flags::LOD_CLAMPED), side > 1.0);
-        if format.plain_max() > 9.0 && bounds(format).is_some() {
+        if bounds(format).is_some() {
             let want = (512.0 * side).log2().min(9.0);
             prop_assert!((gp.lod - want).abs() <= 1e-2, "lod {} vs {}", gp.lod, want);
         }

@@ -1,9 +1,11 @@
 //! Shared helpers: per-format test generation, strategies, and evaluation shortcuts.
 
-use footprint_core::EffectSet;
+use footprint_core::mixed::pipeline::{self, Sink, Stage};
+use footprint_core::mixed::{Eigenvectors, Num};
+use footprint_core::{EffectSet, Effects};
+use footprint_sim::convert::{self, HostNum};
 use footprint_sim::formats::{self, Format, TableMode};
 use footprint_sim::fragment::{BumpF64, FootprintF64, FragmentF64};
-use footprint_sim::mixed::MixedFormat;
 use glam::{DMat3, DQuat, DVec3};
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
@@ -13,7 +15,7 @@ use proptest::test_runner::FileFailurePersistence;
 macro_rules! format_tests {
     ($($test:ident),* $(,)?) => {
         $crate::format_tests!(@formats [$($test),*]
-            f64 F64, f32 F32, f32fast F32fast, i32f32 I32f32, i16f16 I16f16, i8f24 I8f24, i4f12 I4f12, i1f15 I1f15);
+            f64 F64, f32 F32, f32fast F32fast, fx64 Fx64, fx32 Fx32, fx16 Fx16);
     };
     (@formats $tests:tt $($module:ident $format:ident),*) => {
         $(mod $module { $crate::format_tests!(@one $tests $format); })*
@@ -50,6 +52,20 @@ pub fn core_with(f: &FragmentF64, format: Format, mode: TableMode) -> FootprintF
     formats::evaluate(f, formats::effects_of(f), format, mode)
 }
 
+/// Every stage [`pipeline::trace`] tells for `f` in format `F`, in order.
+pub fn stages<F: HostNum, E: Effects, V: Eigenvectors>(f: &FragmentF64) -> Vec<Stage<F>> {
+    struct Kept<F: Num>(Vec<Stage<F>>);
+    impl<F: Num> Sink<F> for Kept<F> {
+        fn put(&mut self, stage: impl FnOnce() -> Stage<F>) {
+            self.0.push(stage());
+        }
+    }
+    let (frag, _) = convert::fragment::<F>(f);
+    let mut kept = Kept(Vec::new());
+    pipeline::trace::<F, E, V, _>(&frag, &mut kept);
+    kept.0
+}
+
 /// A fragment with the eval defaults.
 pub fn fragment(v: [f64; 3], n: [f64; 3]) -> FragmentF64 {
     FragmentF64::new(DVec3::from_array(v), DVec3::from_array(n))
@@ -62,7 +78,8 @@ pub fn fragment(v: [f64; 3], n: [f64; 3]) -> FragmentF64 {
 pub fn assert_well_formed(fp: &FootprintF64, f: &FragmentF64, limits: impl Into<Limits>, what: &str) {
     let limits = limits.into();
     let uv_slack = if limits.fast { 0.15 } else { 0.0 };
-    let psd_slack = 8.0 * limits.resolution;
+    // The check itself rounds in f64: no tighter than its resolution.
+    let psd_slack = 8.0 * limits.resolution.max(f64::EPSILON);
     let top_lod = (f.face_size.trailing_zeros() as f64).min(limits.plain_max);
     let all = fp.uv.iter().chain(&fp.k).chain(&fp.axes).chain(&fp.major).chain([&fp.lod]);
     for x in all {
@@ -93,12 +110,6 @@ pub struct Limits {
 impl From<Format> for Limits {
     fn from(f: Format) -> Self {
         Limits { resolution: f.resolution(), plain_max: f.plain_max(), fast: f == Format::F32fast }
-    }
-}
-
-impl From<MixedFormat> for Limits {
-    fn from(f: MixedFormat) -> Self {
-        Limits { resolution: f.resolution(), plain_max: f.plain_max(), fast: f == MixedFormat::F32fast }
     }
 }
 

@@ -6,7 +6,6 @@ mod derivatives;
 mod flags;
 mod hard_cases;
 mod invariants;
-mod mixed;
 mod reduced;
 mod reference_agreement;
 mod scenes;

@@ -106,7 +106,7 @@ fn reference_and_trace_answer_the_whole_range() {
             Ok(out) => prop_assert!(!has_null(&out), "{line}: {out}"),
             Err(e) => prop_assert!(e.contains("not finite"), "{line}: {e}"),
         }
-        // The trace runs the format's mixed successor, which converts every finite input.
+        // The trace converts every finite input.
         if let Err(e) = eval::answer(&line, Engine::Trace(format, 10)) {
             prop_assert!(false, "{line}: {e}");
         }

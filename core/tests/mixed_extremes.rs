@@ -3,7 +3,7 @@
 //! come out flagged or finite.
 
 use footprint_core::mixed::{self, Block, Num};
-use footprint_core::{Aperture, F32Fast, Table};
+use footprint_core::{Aperture, F32Fast, Table, With};
 
 /// A fragment with the view ray `v` seen through unit derivatives, normal (0, 0, 1), rho 1
 /// at the given exponents; every other field zero.
@@ -44,4 +44,22 @@ fn f32fast_quotient_of_huge_divisors() {
     let f = fragment(one, [F32Fast(0.0), F32Fast(0.0), F32Fast(-3e38)], 0, 0);
     let fp = mixed::footprint::<F32Fast, Aperture, Table<10>>(&f);
     assert!(fp.uv.iter().all(|u| u.0.is_finite()), "{fp:?}");
+}
+
+/// The reflection's exponent is twice the perturbed normal's: a bump slope of exponent
+/// 2^30 overflowed doubling it in `reflect` and `derivative` (fx16, fx64, found by
+/// core_bits with the bump alone).
+#[test]
+fn doubled_normal_exponents_saturate() {
+    fn run<F: Num>(half: F) {
+        let mut f = fragment(half, [F::ZERO, F::ZERO, half], 0, 0);
+        f.v = Block::new([F::ZERO, F::ZERO, half], 0);
+        f.h = Block::new([half, F::ZERO, F::ZERO], 0);
+        f.b = Block::new([half, F::ZERO], (1 << 30) + 8);
+        let fp = mixed::footprint::<F, With<false, true, false>, Table<10>>(&f);
+        assert!(fp.probes >= 1, "{fp:?}");
+    }
+    run(1i16 << 13);
+    run(1i32 << 29);
+    run(1i64 << 61);
 }

@@ -1,8 +1,7 @@
 //! `footprint eval` fed arbitrary bytes: it must answer every line (a result or an error
 //! line) and never panic, in every format. The engine comes from a format name as the
-//! command line gives it (today's names, the mixed pipeline's `fx64`, `fx32`, `fx16`, in
-//! any case): the core for today's names, `--trace` (decision 40: the name's mixed format,
-//! its own or its successor's) for any, or the reference. The first byte picks the engine
+//! command line gives it (the formats' own names and the replaced formats', in any case):
+//! the core, `--trace` (decision 40), or the reference. The first byte picks the engine
 //! and how the rest becomes input:
 //! - below 128, raw: the rest is the input text as it is (any bytes, any JSON or none);
 //! - from 128, structured: the rest is read as valid fragments, one JSON line each, whose
@@ -12,7 +11,7 @@
 //!   so that libFuzzer need not spell `1e-320` to reach them. Every such line must get a
 //!   result: from the core always, from the reference unless f64 overflows, from `--trace`
 //!   unless an input saturates (or the format is a float); and the footprint `--trace`
-//!   evaluates (the mixed pipeline in the name's format, floats included) is finite.
+//!   evaluates (floats included) is finite.
 //!
 //! `eval` catches a panic per line (its backstop), but libFuzzer's panic hook aborts first,
 //! so a panic is still a crash here.
@@ -20,37 +19,25 @@
 
 use footprint_sim::eval::{self, Engine};
 use footprint_sim::formats::{Format, TableMode};
-use footprint_sim::mixed::MixedFormat;
 use libfuzzer_sys::fuzz_target;
 use std::fmt::Write;
 
-/// The names `--format` takes: today's formats' (the core's; `--trace` maps them to their
-/// successors) and the mixed formats' own, some in other cases (names ignore case).
+/// The names `--format` takes: the formats' own and the replaced formats' (aliases of their
+/// successors, decision 42), some in other cases (names ignore case).
 const NAMES: [&str; 14] = [
-    "f64", "f32", "f32fast", "i32f32", "i16f16", "i8f24", "i4f12", "i1f15", "fx64", "fx32", "fx16", "FX32", "Fx16",
+    "f64", "f32", "f32fast", "fx64", "fx32", "fx16", "i32f32", "i16f16", "i8f24", "i4f12", "i1f15", "FX32", "Fx16",
     "I4F12",
 ];
 
-/// The engine `eval` runs for format `name`: the core in one of today's formats, or (`trace`,
-/// or a mixed format's own name, which only `--trace` computes in) the trace, in the mixed
-/// format the name parses to (`MixedFormat::parse`, as `footprint vectors --format`).
+/// The engine `eval` runs for format `name`: the core, or (`trace`) every stage's vectors,
+/// in the format the name parses to (`Format::parse`, as `footprint eval --format`).
 fn engine(name: &str, trace: bool, table: TableMode) -> Engine {
-    let today = Format::ALL.into_iter().find(|f| f.name().eq_ignore_ascii_case(name));
-    match (today, trace) {
-        (Some(format), false) => Engine::Core(format, table),
-        _ => {
-            let mixed = MixedFormat::parse(name).unwrap_or_else(|e| panic!("{name}: {e}"));
-            // The engine takes one of today's formats: a mixed format's own name goes in as
-            // the first format it succeeds, whose successor it is.
-            let format = today.unwrap_or(mixed.succeeds()[0]);
-            assert_eq!(MixedFormat::successor(format), mixed, "{name} traces another format");
-            // `--trace` takes a table size (exact: refused on the command line).
-            let size = match table {
-                TableMode::Table(t) => t,
-                TableMode::Exact => 64,
-            };
-            Engine::Trace(format, size)
-        }
+    let format = Format::parse(name).unwrap_or_else(|e| panic!("{name}: {e}"));
+    match (trace, table) {
+        (false, _) => Engine::Core(format, table),
+        // `--trace` takes a table size (exact: refused on the command line).
+        (true, TableMode::Table(t)) => Engine::Trace(format, t),
+        (true, TableMode::Exact) => Engine::Trace(format, 64),
     }
 }
 
@@ -233,11 +220,11 @@ fuzz_target!(|data: &[u8]| {
     assert_eq!(text.lines().count(), count, "every line answered:\n{input}\n{text}");
     for (answer, line) in text.lines().zip(input.lines()) {
         if let Engine::Trace(..) = engine {
-            // What the trace evaluates: the mixed pipeline in the name's format.
+            // What the trace evaluates: the core in the name's format.
             let parsed = eval::parse_line(line).unwrap_or_else(|e| panic!("a valid line failed to parse: {e}\n{line}"));
             let fp = eval::evaluate(&parsed, engine);
             if let Err(e) = eval::checked_output(&fp, engine) {
-                panic!("{engine:?}: the mixed pipeline's footprint: {e}\n{line}");
+                panic!("{engine:?}: the core's footprint: {e}\n{line}");
             }
         }
         if answer.starts_with("{\"line\":") {

@@ -1,6 +1,6 @@
 //! Median time per fragment of the pipeline alone: each format at table 10 with every effect
-//! (f64, f32, f32fast, I32F32, I16F16, I8F24, I4F12, I1F15), and each table size at the
-//! default format (I16F16). The loop timed is `accuracy::measured`, the one callgrind counts
+//! (f64, f32, f32fast, fx64, fx32, fx16), and each table size at the default fixed format
+//! (fx32). The loop timed is `accuracy::measured`, the one callgrind counts
 //! for the study, on the same 64 fragments (`accuracy::cost_fragments`), converted to the
 //! format before timing starts. For figures comparable with the study's instruction counts,
 //! build as the study's measurement build does (fat LTO, one codegen unit):
@@ -10,29 +10,30 @@
 #![allow(missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use footprint_core::eigen::Eigenvectors;
-use footprint_core::{EffectSet, Fragment, Full};
+use footprint_core::mixed::{self, Eigenvectors};
+use footprint_core::{EffectSet, Full};
 use footprint_sim::accuracy::{cost_fragments, measured};
-use footprint_sim::convert::{self, HostScalar};
+use footprint_sim::convert::{self, HostNum};
 use footprint_sim::formats::{Format, TableMode};
 
-fn bench_one<S: HostScalar, V: Eigenvectors>(c: &mut Criterion, name: &str) {
-    let frags: Vec<Fragment<S>> = cost_fragments(EffectSet::FULL).iter().map(|f| convert::fragment::<S>(f).0).collect();
+fn bench_one<F: HostNum, V: Eigenvectors>(c: &mut Criterion, name: &str) {
+    let frags: Vec<mixed::Fragment<F>> =
+        cost_fragments(EffectSet::FULL).iter().map(|f| convert::fragment::<F>(f).0).collect();
     let mut group = c.benchmark_group("footprint");
     // scripts/merge-costs divides the median by this count.
     group.throughput(Throughput::Elements(frags.len() as u64));
-    group.bench_function(name, |b| b.iter(|| measured::<S, Full, V>(&frags, frags.len())));
+    group.bench_function(name, |b| b.iter(|| measured::<F, Full, V>(&frags, frags.len())));
     group.finish();
 }
 
 fn formats(c: &mut Criterion) {
     for format in Format::ALL {
         let name = format!("{}-t10", format.name());
-        footprint_sim::with_format!(format, S => bench_one::<S, footprint_core::Table<10>>(c, &name));
+        footprint_sim::with_format!(format, F => bench_one::<F, footprint_core::Table<10>>(c, &name));
     }
     for mode in TableMode::ALL.into_iter().filter(|m| *m != TableMode::Table(10)) {
-        let name = format!("i16f16-t{}", mode.name());
-        footprint_sim::with_table!(mode, V => bench_one::<fixed::types::I16F16, V>(c, &name));
+        let name = format!("fx32-t{}", mode.name());
+        footprint_sim::with_table!(mode, V => bench_one::<i32, V>(c, &name));
     }
 }
 

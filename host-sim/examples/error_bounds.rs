@@ -7,7 +7,6 @@ use footprint_core::EffectSet;
 use footprint_sim::compare::{compare, quantile};
 use footprint_sim::corpus::random_fragments;
 use footprint_sim::formats::{self, Format, TableMode};
-use footprint_sim::mixed::{self, MixedFormat};
 use footprint_sim::reference;
 
 fn main() {
@@ -19,18 +18,11 @@ fn main() {
     println!("{count} fragments, seed {seed}, all effects, exact eigenvectors");
     println!("| format | K rel max | K rel p99 | axes rel max | uv max | lod max | angle max (deg) | abs(r1) - 1 max | faces differ | saturated |");
     println!("|---|---|---|---|---|---|---|---|---|---|");
-    let runs = Format::ALL
-        .iter()
-        .map(|f| (f.name().to_string(), Run::Old(*f)))
-        .chain(MixedFormat::ALL.iter().map(|f| (format!("mixed {}", f.name()), Run::Mixed(*f))));
-    for (name, format) in runs {
+    for format in Format::ALL {
         let (mut k, mut axes, mut uv, mut lod, mut angle, mut unit) = (vec![], vec![], vec![], vec![], vec![], vec![]);
         let (mut faces, mut saturated) = (0, 0);
         for (f, r) in corpus.iter().zip(&refs) {
-            let fp = match format {
-                Run::Old(o) => formats::evaluate(f, EffectSet::FULL, o, TableMode::Exact),
-                Run::Mixed(m) => mixed::evaluate(f, EffectSet::FULL, m, TableMode::Exact),
-            };
+            let fp = formats::evaluate(f, EffectSet::FULL, format, TableMode::Exact);
             saturated += (fp.flags & 1) as usize;
             let e = compare(&fp, r);
             if e.face_mismatch {
@@ -46,7 +38,7 @@ fn main() {
         }
         println!(
             "| {} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {} | {} |",
-            name,
+            format.name(),
             quantile(&mut k, 1.0),
             quantile(&mut k, 0.99),
             quantile(&mut axes, 1.0),
@@ -58,11 +50,4 @@ fn main() {
             saturated
         );
     }
-}
-
-/// A format of either pipeline.
-#[derive(Clone, Copy)]
-enum Run {
-    Old(Format),
-    Mixed(MixedFormat),
 }

@@ -4,18 +4,16 @@
 //! (callgrind, repeatable) — written as CSV, a Markdown table and a Pareto plot (SVG).
 
 use crate::compare::{compare, quantile};
-use crate::convert::{self, HostScalar};
+use crate::convert::{self, HostNum};
 use crate::corpus;
 use crate::demo;
 use crate::formats::{Format, TableMode};
 use crate::fragment::{FootprintF64, FragmentF64};
 use crate::hard;
-use crate::mixed::{HostNum, MixedFormat};
 use crate::reference;
 use crate::render::{self, Params};
-use footprint_core::eigen::Eigenvectors;
-use footprint_core::mixed::{self, Num};
-use footprint_core::{with_effects, EffectSet, Effects, Flags, Fragment, Scalar};
+use footprint_core::mixed::{self, Eigenvectors, Num};
+use footprint_core::{with_effects, EffectSet, Effects, Flags};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -81,20 +79,9 @@ pub struct Accuracy {
     pub flag_rates: [f64; 9],
 }
 
-/// The core's footprint of `f` in format `S` with eigenvectors `V` and effect set `e`.
-fn run_one<S: HostScalar, V: Eigenvectors>(f: &FragmentF64, e: EffectSet) -> FootprintF64 {
-    let (frag, flags) = convert::fragment::<S>(f);
-    with_effects!(e, E => convert::footprint_f64(&footprint_core::footprint::<S, E, V>(&frag), flags))
-}
-
 /// The accuracy of `format` and `mode` on `frags` (each with its effect set).
 pub fn accuracy(frags: &[(FragmentF64, EffectSet)], format: Format, mode: TableMode) -> Accuracy {
-    accuracy_of(frags, |f, e| crate::with_format!(format, S => crate::with_table!(mode, V => run_one::<S, V>(f, e))))
-}
-
-/// [`accuracy`] of the mixed pipeline (decision 39) in `format` and `mode`.
-pub fn accuracy_mixed(frags: &[(FragmentF64, EffectSet)], format: MixedFormat, mode: TableMode) -> Accuracy {
-    accuracy_of(frags, |f, e| crate::mixed::evaluate(f, e, format, mode))
+    accuracy_of(frags, |f, e| crate::formats::evaluate(f, e, format, mode))
 }
 
 /// The accuracy of `eval` (a fragment and its effect set to a footprint) on `frags`.
@@ -306,38 +293,21 @@ pub fn cost_fragments(effects: EffectSet) -> Vec<FragmentF64> {
 /// What `footprint cost` runs under callgrind: [`cost_fragments`] converted to the format,
 /// then [`measured`] over `count` of them (cycling). Only [`measured`] is counted.
 pub fn cost_loop(format: Format, mode: TableMode, effects: EffectSet, count: usize) {
-    fn inner<S: HostScalar, V: Eigenvectors>(effects: EffectSet, count: usize) {
-        let frags: Vec<Fragment<S>> = cost_fragments(effects).iter().map(|f| convert::fragment::<S>(f).0).collect();
-        with_effects!(effects, E => measured::<S, E, V>(&frags, count))
+    fn inner<F: HostNum, V: Eigenvectors>(effects: EffectSet, count: usize) {
+        let frags: Vec<mixed::Fragment<F>> =
+            cost_fragments(effects).iter().map(|f| convert::fragment::<F>(f).0).collect();
+        with_effects!(effects, E => measured::<F, E, V>(&frags, count))
     }
-    crate::with_format!(format, S => crate::with_table!(mode, V => inner::<S, V>(effects, count)))
+    crate::with_format!(format, F => crate::with_table!(mode, V => inner::<F, V>(effects, count)))
 }
 
 /// The measured loop: the pipeline alone on fragments converted before it, `count` calls.
 /// Callgrind counts only what runs inside this function ([`MEASURED`]).
 #[inline(never)]
-pub fn measured<S: Scalar, E: Effects, V: Eigenvectors>(frags: &[Fragment<S>], count: usize) {
-    for f in frags.iter().cycle().take(count) {
-        std::hint::black_box(footprint_core::footprint::<S, E, V>(std::hint::black_box(f)));
-    }
-}
-
-/// [`measured`] for the mixed pipeline (decision 39).
-#[inline(never)]
-pub fn measured_mixed<F: Num, E: Effects, V: mixed::Eigenvectors>(frags: &[mixed::Fragment<F>], count: usize) {
+pub fn measured<F: Num, E: Effects, V: Eigenvectors>(frags: &[mixed::Fragment<F>], count: usize) {
     for f in frags.iter().cycle().take(count) {
         std::hint::black_box(mixed::footprint::<F, E, V>(std::hint::black_box(f)));
     }
-}
-
-/// [`cost_loop`] for the mixed pipeline: [`measured_mixed`] on the cost fragments.
-pub fn cost_loop_mixed(format: MixedFormat, mode: TableMode, effects: EffectSet, count: usize) {
-    fn inner<F: HostNum, V: mixed::Eigenvectors>(effects: EffectSet, count: usize) {
-        let frags: Vec<mixed::Fragment<F>> =
-            cost_fragments(effects).iter().map(|f| crate::mixed::fragment::<F>(f).0).collect();
-        with_effects!(effects, E => measured_mixed::<F, E, V>(&frags, count))
-    }
-    crate::with_mixed!(format, F => crate::with_table!(mode, V => inner::<F, V>(effects, count)))
 }
 
 /// Where callgrind writes no profile.
@@ -356,8 +326,8 @@ pub struct CostBuild {
 
 /// The cargo profile overrides of the measurement build: the release profile with one
 /// codegen unit and fat LTO, as the firmware is built. Without them the core's
-/// non-generic leaves (the float formats' `Scalar::round` and `wide_lead`, `shift_i128`,
-/// libm's `scalbnf` and `frexpf`) stay calls from the pipeline monomorphised in this crate.
+/// non-generic leaves (libm's `sqrtf`, `sqrt`, `ilogb` and `log2`) stay calls from the
+/// pipeline monomorphised in this crate.
 pub const MEASUREMENT_PROFILE: [(&str, &str); 2] =
     [("CARGO_PROFILE_RELEASE_LTO", "fat"), ("CARGO_PROFILE_RELEASE_CODEGEN_UNITS", "1")];
 
@@ -552,7 +522,7 @@ pub fn run(quick: bool, out: &Path) -> Result<String, String> {
     // The scene corpus: each scene's own effect set; cost taken at the full set.
     for &format in &formats {
         for &mode in &tables {
-            let measured = !quick || mode == TableMode::Table(10) || format == Format::I16f16;
+            let measured = !quick || mode == TableMode::Table(10) || format == Format::Fx32;
             let instructions = if measured { cost(format, mode, "+rotation")? } else { None };
             rows.push(Row {
                 format,
@@ -591,11 +561,11 @@ pub fn run(quick: bool, out: &Path) -> Result<String, String> {
     }
     let _ = writeln!(md, "### Random and hard fragments, per effect set\n\n{}", markdown(&synthetic));
     let functions = match &build {
-        Some(b) => per_function(b, Format::I16f16, TableMode::Table(10), "+rotation", 2048)?,
+        Some(b) => per_function(b, Format::Fx32, TableMode::Table(10), "+rotation", 2048)?,
         None => None,
     };
     if let Some(f) = functions {
-        let _ = writeln!(md, "### Per-function instructions (callgrind, i16f16, table 10, all effects, 2048 fragments: per fragment, self cost)\n\n```\n{f}```\n");
+        let _ = writeln!(md, "### Per-function instructions (callgrind, fx32, table 10, all effects, 2048 fragments: per fragment, self cost)\n\n```\n{f}```\n");
     }
     let _ = writeln!(md, "### Operations per stage (one fragment, table 10)\n\nCounted by an instrumented format; what any implementation of this representation pays (each rounding is a normalise-and-round of one value).\n\n{}", crate::ops::table());
     crate::imaging::write_atomic(&out.join("accuracy.csv"), csv(&rows).as_bytes())?;
@@ -609,7 +579,7 @@ fn cost_note(build: Option<&CostBuild>) -> String {
     match build {
         None => "not measured (no valgrind)".to_string(),
         Some(b) => format!(
-            "callgrind counts of the pipeline alone (`footprint_core::footprint` on 64 fragments converted before the loop; \
+            "callgrind counts of the pipeline alone (`footprint_core::mixed::footprint` on 64 fragments converted before the loop; \
              64 and 320 calls, differenced) in {}",
             b.description
         ),

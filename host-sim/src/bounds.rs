@@ -6,7 +6,6 @@
 //! face) and no `saturated` flag is raised.
 
 use crate::formats::Format;
-use crate::mixed::MixedFormat;
 
 /// Bounds on the measures of [`crate::compare::Errors`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -25,8 +24,11 @@ pub struct Bounds {
     pub unit_abs: f64,
 }
 
-/// The documented bounds of `format` (`None`: no accuracy is promised, only finite outputs
-/// inside the ranges of method.md; f32fast's approximations err by up to 12.5 %).
+/// The documented bounds of `format` (decision 39; `None`: no accuracy is promised, only
+/// finite outputs inside the ranges of method.md; f32fast's approximations err by up to
+/// 12.5 %). Each is no looser than the bounds of every format it replaced
+/// ([`REPLACED`]), which a test checks. The lod of fx64 and fx32 keeps 12 fraction bits
+/// (floored), fx16's 10.
 pub fn bounds(format: Format) -> Option<Bounds> {
     let b = |k_rel, axes_rel, uv_abs, lod_abs, angle_deg, unit_abs| {
         Some(Bounds { k_rel, axes_rel, uv_abs, lod_abs, angle_deg, unit_abs })
@@ -35,54 +37,72 @@ pub fn bounds(format: Format) -> Option<Bounds> {
         Format::F64 => b(1e-12, 1e-12, 1e-12, 1e-12, 1e-9, 1e-12),
         Format::F32 => b(1e-4, 5e-5, 3e-5, 5e-5, 3e-3, 1e-6),
         Format::F32fast => None,
-        Format::I32f32 => b(5e-7, 2e-7, 1e-7, 4e-3, 1e-5, 1e-8),
-        Format::I8f24 => b(1e-4, 5e-5, 2e-5, 5e-3, 3e-3, 1e-6),
-        Format::I16f16 => b(2e-2, 1e-2, 1e-2, 1e-2, 0.5, 1e-4),
-        Format::I4f12 => b(0.3, 0.15, 0.05, 0.5, 5.0, 2e-3),
-        // No integer bit: lod >= 1 saturates (flagged); the other measures hold.
-        Format::I1f15 => b(4e-2, 2e-2, 1.5e-2, f64::INFINITY, 1.0, 1e-4),
+        Format::Fx64 => b(1e-12, 1e-12, 1e-12, 5e-4, 1e-9, 1e-12),
+        Format::Fx32 => b(5e-6, 2e-6, 5e-7, 5e-4, 2e-4, 1e-7),
+        Format::Fx16 => b(4e-2, 2e-2, 1.5e-2, 0.1, 1.0, 1e-4),
     }
 }
 
-/// The documented bounds of a mixed-pipeline format (decision 39), measured by the same
-/// `error_bounds` run (100,000 fragments, seed 7) and set above its worst case; each is no
-/// looser than the bounds of every format it succeeds ([`MixedFormat::succeeds`]), which a
-/// test checks. The lod of fx64 and fx32 keeps 12 fraction bits (floored), fx16's 10.
-pub fn mixed_bounds(format: MixedFormat) -> Option<Bounds> {
-    let b = |k_rel, axes_rel, uv_abs, lod_abs, angle_deg, unit_abs| {
-        Some(Bounds { k_rel, axes_rel, uv_abs, lod_abs, angle_deg, unit_abs })
-    };
-    match format {
-        MixedFormat::F64 => bounds(Format::F64),
-        MixedFormat::F32 => bounds(Format::F32),
-        MixedFormat::F32fast => None,
-        MixedFormat::Fx64 => b(1e-12, 1e-12, 1e-12, 5e-4, 1e-9, 1e-12),
-        MixedFormat::Fx32 => b(5e-6, 2e-6, 5e-7, 5e-4, 2e-4, 1e-7),
-        MixedFormat::Fx16 => b(4e-2, 2e-2, 1.5e-2, 0.1, 1.0, 1e-4),
-    }
+/// A format the core computed in before decision 42, with its documented bounds (measured
+/// the same way) and its successor, whose name `--format` now takes it for.
+#[derive(Clone, Copy, Debug)]
+pub struct Replaced {
+    /// Its name (an alias of the successor's).
+    pub name: &'static str,
+    /// Its documented bounds (`None`: f32fast's, none).
+    pub bounds: Option<Bounds>,
+    /// The format that replaced it.
+    pub successor: Format,
 }
+
+/// The formats the core computed in before decision 42 (fixed formats of the `fixed` crate
+/// with per-vector exponents, floats with them too), their bounds as documented then.
+pub const REPLACED: [Replaced; 8] = {
+    const fn b(k_rel: f64, axes_rel: f64, uv_abs: f64, lod_abs: f64, angle_deg: f64, unit_abs: f64) -> Option<Bounds> {
+        Some(Bounds { k_rel, axes_rel, uv_abs, lod_abs, angle_deg, unit_abs })
+    }
+    const fn r(name: &'static str, bounds: Option<Bounds>, successor: Format) -> Replaced {
+        Replaced { name, bounds, successor }
+    }
+    [
+        r("f64", b(1e-12, 1e-12, 1e-12, 1e-12, 1e-9, 1e-12), Format::F64),
+        r("f32", b(1e-4, 5e-5, 3e-5, 5e-5, 3e-3, 1e-6), Format::F32),
+        r("f32fast", None, Format::F32fast),
+        r("i32f32", b(5e-7, 2e-7, 1e-7, 4e-3, 1e-5, 1e-8), Format::Fx64),
+        r("i8f24", b(1e-4, 5e-5, 2e-5, 5e-3, 3e-3, 1e-6), Format::Fx32),
+        r("i16f16", b(2e-2, 1e-2, 1e-2, 1e-2, 0.5, 1e-4), Format::Fx32),
+        r("i4f12", b(0.3, 0.15, 0.05, 0.5, 5.0, 2e-3), Format::Fx16),
+        // No integer bit: lod >= 1 saturated (flagged); the other measures held.
+        r("i1f15", b(4e-2, 2e-2, 1.5e-2, f64::INFINITY, 1.0, 1e-4), Format::Fx16),
+    ]
+};
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// Every mixed format's bounds are at least as tight as those of the formats it succeeds.
+    /// Every format's bounds are at least as tight as those of the formats it replaced, and
+    /// each replaced name parses to its successor.
     #[test]
-    fn successors_meet_their_predecessors_bounds() {
-        for format in MixedFormat::ALL {
-            let Some(new) = mixed_bounds(format) else { continue };
-            for old in format.succeeds() {
-                let old = bounds(*old).expect("a format with bounds succeeds one with bounds");
-                let pairs = [
-                    (new.k_rel, old.k_rel),
-                    (new.axes_rel, old.axes_rel),
-                    (new.uv_abs, old.uv_abs),
-                    (new.lod_abs, old.lod_abs),
-                    (new.angle_deg, old.angle_deg),
-                    (new.unit_abs, old.unit_abs),
-                ];
-                assert!(pairs.iter().all(|(n, o)| n <= o), "{format:?}: {new:?} looser than {old:?}");
-            }
+    fn successors_meet_the_replaced_formats_bounds() {
+        for old in REPLACED {
+            assert_eq!(Format::parse(old.name), Ok(old.successor), "{}", old.name);
+            let Some(was) = old.bounds else { continue };
+            let new = bounds(old.successor).expect("a format with bounds is replaced by one with bounds");
+            let pairs = [
+                (new.k_rel, was.k_rel),
+                (new.axes_rel, was.axes_rel),
+                (new.uv_abs, was.uv_abs),
+                (new.lod_abs, was.lod_abs),
+                (new.angle_deg, was.angle_deg),
+                (new.unit_abs, was.unit_abs),
+            ];
+            assert!(
+                pairs.iter().all(|(n, o)| n <= o),
+                "{:?}: {new:?} looser than {}'s {was:?}",
+                old.successor,
+                old.name
+            );
         }
     }
 }

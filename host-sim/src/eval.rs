@@ -20,7 +20,6 @@
 
 use crate::formats::{self, Format, TableMode};
 use crate::fragment::{BumpF64, FootprintF64, FragmentF64};
-use crate::mixed::{self, MixedFormat};
 use crate::reference;
 use footprint_core::{Face, Flags};
 use glam::{DMat3, DVec3};
@@ -61,8 +60,7 @@ pub enum Engine {
     /// The core in a format with an eigenvector mode.
     Core(Format, TableMode),
     /// Every stage's values and raw bits (a fixed format, a table size): the stage vectors
-    /// of `footprint vectors` for this one fragment, in the format's mixed successor
-    /// (decision 39).
+    /// of `footprint vectors` for this one fragment.
     Trace(Format, usize),
 }
 
@@ -152,7 +150,7 @@ pub fn evaluate(line: &ParsedLine, engine: Engine) -> FootprintF64 {
         Engine::Reference => reference::footprint(&line.fragment),
         Engine::Core(format, mode) => formats::evaluate(&line.fragment, line.effects, format, mode),
         Engine::Trace(format, table) => {
-            mixed::evaluate(&line.fragment, line.effects, MixedFormat::successor(format), TableMode::Table(table))
+            formats::evaluate(&line.fragment, line.effects, format, TableMode::Table(table))
         }
     }
 }
@@ -194,9 +192,7 @@ pub fn checked_output(fp: &FootprintF64, engine: Engine) -> Result<serde_json::V
 pub fn answer(line: &str, engine: Engine) -> Result<serde_json::Value, String> {
     let parsed = parse_line(line)?;
     match engine {
-        Engine::Trace(format, table) => {
-            crate::vectors::trace_fragment(&parsed.fragment, parsed.effects, MixedFormat::successor(format), table)
-        }
+        Engine::Trace(format, table) => crate::vectors::trace_fragment(&parsed.fragment, parsed.effects, format, table),
         _ => checked_output(&evaluate(&parsed, engine), engine),
     }
 }

@@ -1,55 +1,45 @@
 //! The formats and eigenvector modes the binaries instantiate, and the one dispatch from
 //! run-time choices to the monomorphised core pipeline.
 
-use crate::convert::{self, HostScalar};
+use crate::convert::{self, HostNum};
 use crate::fragment::{FootprintF64, FragmentF64};
-use footprint_core::eigen::Eigenvectors;
+use footprint_core::mixed::{self, Eigenvectors};
 use footprint_core::{with_effects, EffectSet};
 
-/// A number format of the core.
+/// A number format of the core (decision 39). The names of the formats it replaced
+/// (decision 42) are aliases of their successors: `i32f32` of `fx64`, `i16f16` and `i8f24`
+/// of `fx32`, `i4f12` and `i1f15` of `fx16`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, clap::ValueEnum)]
 pub enum Format {
-    /// IEEE double (the generic core, not the reference).
+    /// IEEE double.
     F64,
     /// IEEE single, correctly rounded sqrt (libm).
     F32,
     /// IEEE single with micromath's fast sqrt, reciprocal and log2.
     F32fast,
-    /// Fixed point, 32 integer and 32 fraction bits.
-    I32f32,
-    /// Fixed point, 16 integer and 16 fraction bits (the default fixed format).
-    I16f16,
-    /// Fixed point, 8 integer and 24 fraction bits.
-    I8f24,
-    /// 16-bit fixed point, 4 integer and 12 fraction bits.
-    I4f12,
-    /// 16-bit fixed point, 1 integer (sign) and 15 fraction bits.
-    I1f15,
+    /// 64-bit words, 62-bit mantissas, i128 sums.
+    #[value(alias = "i32f32")]
+    Fx64,
+    /// 32-bit words, 30-bit mantissas, i64 sums: the default fixed format.
+    #[value(alias = "i16f16", alias = "i8f24")]
+    Fx32,
+    /// 16-bit words, 14-bit mantissas, i32 sums: the 16-bit format.
+    #[value(alias = "i4f12", alias = "i1f15")]
+    Fx16,
 }
 
 impl Format {
     /// Every format, in the order of reports.
-    pub const ALL: [Format; 8] = [
-        Format::F64,
-        Format::F32,
-        Format::F32fast,
-        Format::I32f32,
-        Format::I16f16,
-        Format::I8f24,
-        Format::I4f12,
-        Format::I1f15,
-    ];
+    pub const ALL: [Format; 6] = [Format::F64, Format::F32, Format::F32fast, Format::Fx64, Format::Fx32, Format::Fx16];
 
     /// Fraction bits of a block mantissa (floats: of the significand).
     pub fn mantissa_bits(self) -> u32 {
         match self {
             Format::F64 => 52,
             Format::F32 | Format::F32fast => 23,
-            Format::I32f32 => 32,
-            Format::I16f16 => 16,
-            Format::I8f24 => 24,
-            Format::I4f12 => 12,
-            Format::I1f15 => 15,
+            Format::Fx64 => 62,
+            Format::Fx32 => 30,
+            Format::Fx16 => 14,
         }
     }
 
@@ -58,16 +48,28 @@ impl Format {
         2f64.powi(-(self.mantissa_bits() as i32))
     }
 
-    /// The largest plain value (uv, r1, lod) the format holds (floats: f64::MAX).
+    /// The largest lod and probe step the format holds (fixed: under 32; floats: f64::MAX).
     pub fn plain_max(self) -> f64 {
         match self {
             Format::F64 | Format::F32 | Format::F32fast => f64::MAX,
-            Format::I32f32 => 2f64.powi(31),
-            Format::I16f16 => 2f64.powi(15),
-            Format::I8f24 => 2f64.powi(7),
-            Format::I4f12 => 2f64.powi(3),
-            Format::I1f15 => 1.0,
+            Format::Fx64 | Format::Fx32 | Format::Fx16 => 32.0,
         }
+    }
+
+    /// Whether the format is fixed point (bit-exact with the RTL and the firmware).
+    pub fn is_fixed(self) -> bool {
+        matches!(self, Format::Fx64 | Format::Fx32 | Format::Fx16)
+    }
+
+    /// A format by name, its own or a replaced format's (any case).
+    pub fn parse(s: &str) -> Result<Format, String> {
+        <Format as clap::ValueEnum>::from_str(s, true).map_err(|_| {
+            let names: Vec<&str> = Format::ALL.iter().map(|f| f.name()).collect();
+            format!(
+                "unknown format {s:?}: {} (or a replaced name: i32f32, i16f16, i8f24, i4f12, i1f15)",
+                names.join(", ")
+            )
+        })
     }
 
     /// The name on the command line.
@@ -76,11 +78,9 @@ impl Format {
             Format::F64 => "f64",
             Format::F32 => "f32",
             Format::F32fast => "f32fast",
-            Format::I32f32 => "i32f32",
-            Format::I16f16 => "i16f16",
-            Format::I8f24 => "i8f24",
-            Format::I4f12 => "i4f12",
-            Format::I1f15 => "i1f15",
+            Format::Fx64 => "fx64",
+            Format::Fx32 => "fx32",
+            Format::Fx16 => "fx16",
         }
     }
 }
@@ -127,42 +127,34 @@ pub fn effects_of(f: &FragmentF64) -> EffectSet {
     }
 }
 
-/// Runs `$body` with `$S` bound to the scalar type of the run-time [`Format`] `$format`.
+/// Runs `$body` with `$F` bound to the word type of the run-time [`Format`] `$format`.
 #[macro_export]
 macro_rules! with_format {
-    ($format:expr, $S:ident => $body:expr) => {{
+    ($format:expr, $F:ident => $body:expr) => {{
         use $crate::formats::Format;
         match $format {
             Format::F64 => {
-                type $S = f64;
+                type $F = f64;
                 $body
             }
             Format::F32 => {
-                type $S = f32;
+                type $F = f32;
                 $body
             }
             Format::F32fast => {
-                type $S = $crate::footprint_core::F32Fast;
+                type $F = $crate::footprint_core::F32Fast;
                 $body
             }
-            Format::I32f32 => {
-                type $S = $crate::fixed::types::I32F32;
+            Format::Fx64 => {
+                type $F = i64;
                 $body
             }
-            Format::I16f16 => {
-                type $S = $crate::fixed::types::I16F16;
+            Format::Fx32 => {
+                type $F = i32;
                 $body
             }
-            Format::I8f24 => {
-                type $S = $crate::fixed::types::I8F24;
-                $body
-            }
-            Format::I4f12 => {
-                type $S = $crate::fixed::types::I4F12;
-                $body
-            }
-            Format::I1f15 => {
-                type $S = $crate::fixed::types::I1F15;
+            Format::Fx16 => {
+                type $F = i16;
                 $body
             }
         }
@@ -200,14 +192,14 @@ macro_rules! with_table {
     }};
 }
 
+/// One fragment through the pipeline of effect set `effects` (dispatched at compile time).
+pub fn run<F: HostNum, V: Eigenvectors>(f: &FragmentF64, effects: EffectSet) -> FootprintF64 {
+    let (frag, flags) = convert::fragment::<F>(f);
+    with_effects!(effects, E => convert::footprint_f64(&mixed::footprint::<F, E, V>(&frag), flags))
+}
+
 /// Runs the core in `format` with eigenvector `mode` and effect set `effects` on one
 /// fragment, returning the footprint in f64 face units.
 pub fn evaluate(f: &FragmentF64, effects: EffectSet, format: Format, mode: TableMode) -> FootprintF64 {
-    crate::with_format!(format, S => crate::with_table!(mode, V => run::<S, V>(f, effects)))
-}
-
-/// One fragment through the pipeline of effect set `effects` (dispatched at compile time).
-pub fn run<S: HostScalar, V: Eigenvectors>(f: &FragmentF64, effects: EffectSet) -> FootprintF64 {
-    let (frag, flags) = convert::fragment::<S>(f);
-    with_effects!(effects, E => convert::footprint_f64(&footprint_core::footprint::<S, E, V>(&frag), flags))
+    crate::with_format!(format, F => crate::with_table!(mode, V => run::<F, V>(f, effects)))
 }

@@ -15,7 +15,6 @@ pub mod fragment;
 pub mod geometry;
 pub mod hard;
 pub mod imaging;
-pub mod mixed;
 pub mod ops;
 pub mod reference;
 pub mod render;

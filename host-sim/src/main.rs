@@ -26,8 +26,10 @@ enum Command {
     /// ([a,b,c] of K), axes ([lambda1, lambda2]), major, probes, lod, flags, in face units.
     /// A bad line gets {"line":N,"error":"..."}; the exit status is 1 if any line failed.
     Eval {
-        /// Number format of the core.
-        #[arg(long, value_enum, default_value = "f64")]
+        /// Number format of the core: f64, f32, f32fast, fx64, fx32 (the default fixed
+        /// format), fx16 (the 16-bit format), or a replaced format's name for its successor
+        /// (i32f32: fx64; i16f16, i8f24: fx32; i4f12, i1f15: fx16).
+        #[arg(long, default_value = "f64", value_parser = Format::parse)]
         format: Option<Format>,
         /// Eigenvector table size (10, 16, 32, 64) or `exact`.
         #[arg(long, default_value = "10", value_parser = TableMode::parse)]
@@ -62,10 +64,10 @@ enum Command {
         /// Add the hard cases of method.md section 3.
         #[arg(long)]
         hard: bool,
-        /// Fixed-point format of the mixed pipeline: fx32, fx16, fx64, or one of today's
-        /// names for its successor (i16f16 and i8f24: fx32; i4f12 and i1f15: fx16; i32f32: fx64).
-        #[arg(long, default_value = "fx32", value_parser = footprint_sim::mixed::MixedFormat::parse)]
-        format: footprint_sim::mixed::MixedFormat,
+        /// Fixed-point format: fx32, fx16, fx64, or a replaced format's name for its
+        /// successor (i16f16 and i8f24: fx32; i4f12 and i1f15: fx16; i32f32: fx64).
+        #[arg(long, default_value = "fx32", value_parser = Format::parse)]
+        format: Format,
         /// Eigenvector table size: 10, 16, 32, 64.
         #[arg(long, default_value_t = 10)]
         table: usize,
@@ -84,8 +86,8 @@ enum Command {
         /// Methods besides the ground truth, comma-separated: point, gpu, reference, core.
         #[arg(long, value_delimiter = ',', value_parser = ["point", "gpu", "reference", "core"])]
         method: Vec<String>,
-        /// Core formats for `core`, comma-separated (default: i16f16,i8f24,f32; quick: i16f16).
-        #[arg(long, value_enum, value_delimiter = ',')]
+        /// Core formats for `core`, comma-separated (default: fx32,fx16,f32; quick: fx32).
+        #[arg(long, value_delimiter = ',', value_parser = Format::parse)]
         format: Vec<Format>,
         /// Eigenvector tables for `core`, comma-separated: 10, 16, 32, 64, exact.
         #[arg(long, value_delimiter = ',', value_parser = TableMode::parse)]
@@ -108,7 +110,7 @@ enum Command {
     /// fixed corpus, with instructions per fragment (callgrind); writes accuracy.csv,
     /// accuracy.md and pareto.svg.
     Accuracy {
-        /// A small run (fewer fragments; costs for table 10 and I16F16 only).
+        /// A small run (fewer fragments; costs for table 10 and fx32 only).
         #[arg(long)]
         quick: bool,
         /// Output folder.
@@ -121,22 +123,8 @@ enum Command {
     #[command(hide = true)]
     Cost {
         /// Format.
-        #[arg(value_enum)]
+        #[arg(value_parser = Format::parse)]
         format: Format,
-        /// Table.
-        #[arg(value_parser = TableMode::parse)]
-        table: TableMode,
-        /// Effect set: aperture, +curvature, +bump, +rotation.
-        effects: String,
-        /// Fragments to evaluate.
-        count: usize,
-    },
-    /// (Internal) `cost` for the mixed pipeline (decision 39).
-    #[command(hide = true)]
-    CostMixed {
-        /// Format.
-        #[arg(value_enum)]
-        format: footprint_sim::mixed::MixedFormat,
         /// Table.
         #[arg(value_parser = TableMode::parse)]
         table: TableMode,
@@ -211,13 +199,6 @@ fn main() -> ExitCode {
         Command::Cost { format, table, effects, count } => match footprint_sim::accuracy::effect_set(&effects) {
             Some(set) => {
                 footprint_sim::accuracy::cost_loop(format, table, set, count);
-                ExitCode::SUCCESS
-            }
-            None => fail(format!("unknown effect set {effects:?}")),
-        },
-        Command::CostMixed { format, table, effects, count } => match footprint_sim::accuracy::effect_set(&effects) {
-            Some(set) => {
-                footprint_sim::accuracy::cost_loop_mixed(format, table, set, count);
                 ExitCode::SUCCESS
             }
             None => fail(format!("unknown effect set {effects:?}")),

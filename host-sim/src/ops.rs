@@ -120,9 +120,7 @@ pub fn count_ops<E: footprint_core::Effects, V: footprint_core::eigen::Eigenvect
 
 fn to_counted(f: &crate::fragment::FragmentF64) -> footprint_core::Fragment<Counted> {
     let (g, _) = crate::convert::fragment::<f64>(f);
-    let b3 = |b: footprint_core::math::Vec3<f64>| {
-        footprint_core::math::Block::from_parts(b.mantissa.map(Counted), b.exponent())
-    };
+    let b3 = |b: footprint_core::mixed::Block<f64, 3>| footprint_core::math::Block::from_parts(b.m.map(Counted), 0);
     footprint_core::Fragment {
         v: b3(g.v),
         dv_dx: b3(g.dv_dx),
@@ -131,15 +129,12 @@ fn to_counted(f: &crate::fragment::FragmentF64) -> footprint_core::Fragment<Coun
         dn_dx: b3(g.dn_dx),
         dn_dy: b3(g.dn_dy),
         h: b3(g.h),
-        b: footprint_core::math::Block::from_parts(g.b.mantissa.map(Counted), g.b.exponent()),
+        b: footprint_core::math::Block::from_parts(g.b.m.map(Counted), 0),
         rough: b3(g.rough),
         rotation: g.rotation.map(|r| r.map(Counted)),
         face_size_log2: g.face_size_log2,
         max_aniso_log2: g.max_aniso_log2,
-        pixel_radius: footprint_core::math::Block::from_parts(
-            g.pixel_radius.mantissa.map(Counted),
-            g.pixel_radius.exponent(),
-        ),
+        pixel_radius: footprint_core::math::Block::from_parts(g.pixel_radius.m.map(Counted), 0),
     }
 }
 

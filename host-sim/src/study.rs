@@ -33,7 +33,7 @@ impl Options {
         Options {
             ground_truth_spp: 1024,
             ladder: vec![1, 4, 16, 64, 256, 1024],
-            formats: vec![Format::I16f16, Format::I8f24, Format::F32],
+            formats: vec![Format::Fx32, Format::Fx16, Format::F32],
             tables: vec![TableMode::Table(10), TableMode::Exact],
             radii: vec![0.5, 0.75, 1.0],
             k3_scales: vec![0.5, 1.0, 2.0],
@@ -46,7 +46,7 @@ impl Options {
         Options {
             ground_truth_spp: 64,
             ladder: vec![1, 4, 16, 64],
-            formats: vec![Format::I16f16],
+            formats: vec![Format::Fx32],
             tables: vec![TableMode::Table(10), TableMode::Exact],
             radii: vec![0.5, 0.75, 1.0],
             k3_scales: vec![1.0],

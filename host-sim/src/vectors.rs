@@ -5,9 +5,10 @@
 //! [`footprint_core::mixed::pipeline::trace`] passes it and gets back, and the traced
 //! footprint must equal the untraced one.
 
+use crate::convert::{self, HostNum};
+use crate::formats::Format;
 use crate::fragment::FragmentF64;
 use crate::imaging::write_atomic;
-use crate::mixed::{self, HostNum, MixedFormat};
 use crate::{corpus, demo, hard, render};
 use footprint_core::mixed::pipeline::{self, p_frac, table_entry, Sink, Stage};
 use footprint_core::mixed::wide::{m_frac, t_frac};
@@ -252,7 +253,7 @@ pub struct Options {
     /// Add the hard cases of method.md section 3.
     pub hard: bool,
     /// A fixed format of the mixed pipeline.
-    pub format: MixedFormat,
+    pub format: Format,
     /// Eigenvector table size: 10, 16, 32 or 64.
     pub table: usize,
     /// The effect set (random and hard fragments; a scene brings its own).
@@ -446,12 +447,7 @@ struct Exported {
 
 /// The one dispatch from the run-time format to its word type: vectors are raw bits, so
 /// fixed formats only.
-fn export_format(
-    frags: &[FragmentF64],
-    effects: EffectSet,
-    table: usize,
-    format: MixedFormat,
-) -> Result<Exported, String> {
+fn export_format(frags: &[FragmentF64], effects: EffectSet, table: usize, format: Format) -> Result<Exported, String> {
     fn export<F: RawWord>(frags: &[FragmentF64], effects: EffectSet, table: usize) -> Result<Exported, String> {
         let export = footprint_core::with_effects!(effects, E => match table {
             16 => export_with::<F, E, 16>(frags),
@@ -467,9 +463,9 @@ fn export_format(
         })
     }
     match format {
-        MixedFormat::Fx64 => export::<i64>(frags, effects, table),
-        MixedFormat::Fx32 => export::<i32>(frags, effects, table),
-        MixedFormat::Fx16 => export::<i16>(frags, effects, table),
+        Format::Fx64 => export::<i64>(frags, effects, table),
+        Format::Fx32 => export::<i32>(frags, effects, table),
+        Format::Fx16 => export::<i16>(frags, effects, table),
         f => Err(format!("format {}: vectors and traces need a fixed-point format (raw bits)", f.name())),
     }
 }
@@ -477,7 +473,7 @@ fn export_format(
 fn export_with<F: RawWord, E: Effects, const T: usize>(frags: &[FragmentF64]) -> Result<Export, String> {
     let mut export = Export::new(T);
     for (i, f) in frags.iter().enumerate() {
-        let (frag, conversion) = mixed::fragment::<F>(f);
+        let (frag, conversion) = convert::fragment::<F>(f);
         if conversion.contains(Flags::SATURATED) {
             export.unrepresentable.push(format!("fragment {i}: an input saturates in {}", F::NAME));
             continue;
@@ -747,7 +743,7 @@ fn write(exported: &Exported, opts: &Options, effects: EffectSet, origin: &Value
 /// The vectors of one fragment by stage, for `footprint eval --trace`: per stage, each
 /// vector's fields as `{"hex": raw bits, "value": decoded}` (a mantissa decoded with its
 /// block's exponent, a word at its point, an exponent or code as is).
-pub fn trace_fragment(f: &FragmentF64, effects: EffectSet, format: MixedFormat, table: usize) -> Result<Value, String> {
+pub fn trace_fragment(f: &FragmentF64, effects: EffectSet, format: Format, table: usize) -> Result<Value, String> {
     let frags = [completed(*f, effects)];
     let Exported { export: ex, .. } = export_format(&frags, effects, table, format)?;
     if let Some(e) = ex.unrepresentable.first() {

@@ -99,7 +99,7 @@ fn any_magnitude_and_saturation() {
         )
     };
     let input = [scaled(1.0), scaled(1e-12), scaled(1e9)].join("\n");
-    for format in [Format::F64, Format::I16f16, Format::I8f24] {
+    for format in [Format::F64, Format::Fx32, Format::Fx16] {
         // Non-power-of-two scales round the mantissas differently: within the bounds.
         let b = bounds(format).unwrap();
         let (code, out, _) = eval(&["--format", format.name()], &input);

@@ -209,7 +209,7 @@ fn coverage_is_counted_and_required() {
     assert!(!out.exists());
 }
 
-/// Today's fixed-format names export their mixed successors (decision 39).
+/// The replaced formats' names export their successors (decision 42).
 #[test]
 fn todays_names_are_aliases_of_their_successors() {
     for (old, new) in [("i1f15", "fx16"), ("i4f12", "fx16"), ("i8f24", "fx32"), ("i16f16", "fx32"), ("i32f32", "fx64")]

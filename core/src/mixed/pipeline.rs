@@ -152,6 +152,16 @@ fn unit2<F: Num>(x: [F::Acc; 2], frac: i32) -> [F; 2] {
     let Some((m, _)) = F::normalise(x, frac) else {
         return [F::ZERO; 2];
     };
+    // Floats normalise nothing: a pair that small (K from a subnormal rho) would square to
+    // zero, so it is scaled by a power of two first (the quotient is scale-free).
+    let m = if F::Exp::CARRIED {
+        m
+    } else {
+        let top = F::widen(if F::abs(F::widen(m[0])) > F::abs(F::widen(m[1])) { m[0] } else { m[1] });
+        // (Zero, infinite and NaN tops: ilogb's extremes; a clamped factor changes nothing.)
+        let k = F::lead(top).saturating_neg();
+        m.map(|x| F::narrow(F::times_pow2(F::widen(x), k)))
+    };
     let mm = dot(&m, &m);
     let len = F::sqrt(mm);
     // round(sqrt(a)) = r + 1 where a - r^2 > r (r the floor root): (r + 1/2)^2 = r^2 + r + 1/4.
@@ -298,7 +308,7 @@ fn reflect<F: Num>(v: &[F; 3], n: &Block<F, 3>, flags: &mut Flags) -> Reflection
     let vn = dot_word(v, &n.m); // (-3, 3)
     flags.raise_if(vn >= F::ZERO, Flags::BACKFACING);
     let terms = each3(|k| F::add(prod(v[k], m, nn, m - 2, 0), F::neg(prod(n.m[k], m, vn, m - 2, 1))));
-    Reflection { ray: block(terms, t_frac::<F>(), 2 * n.exponent()), nn, vn }
+    Reflection { ray: block(terms, t_frac::<F>(), n.e.add(n.e).get()), nn, vn }
 }
 
 /// Step 4 (eq. 5, 8, 9): the aperture part `(n.n) v_x - 2 n (n.v_x)` (exponent 2 e_n +
@@ -316,7 +326,7 @@ fn derivative<F: Num, E: Effects>(
     let m = m_frac::<F>();
     let ndv = dot_word(&n.m, &dv.m);
     let aperture = each3(|k| F::add(prod(r.nn, m - 2, dv.m[k], m, 0), F::neg(prod(n.m[k], m, ndv, m - 2, 1))));
-    let ea = F::Exp::new(2 * n.exponent()).add(dv.e);
+    let ea = n.e.add(n.e).add(dv.e);
     if !E::CURVATURE {
         return block(aperture, t_frac::<F>(), ea.get());
     }
@@ -669,7 +679,7 @@ fn plain<F: Num>(t: Wide<F>, p: i32, flags: &mut Flags) -> F {
         flags.insert(Flags::SATURATED);
         return F::saturated(t.a < F::ACC_ZERO);
     }
-    F::narrow(F::times_pow2(t.a, t.e.get() + p - t_frac::<F>()))
+    F::narrow(F::times_pow2(t.a, t.e.get().saturating_add(p - t_frac::<F>())))
 }
 
 /// The defined output of a degenerate fragment (method.md 2b): face +z, uv (0,0), K 0,
@@ -915,7 +925,8 @@ pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>
     let before = flags;
     let r = reflect(&v, &n, &mut flags);
     sink.put(|| Stage::Reflect { v, n, reflection: r, flags: flags.since(before) });
-    if r.ray.is_zero() {
+    // v = 0 gives v_r = 0; a float's n.n may overflow first (0 times infinity is NaN).
+    if r.ray.is_zero() || (!F::Exp::CARRIED && v == [F::ZERO; 3]) {
         return degenerate(fs, flags);
     }
     let dr = [
@@ -987,7 +998,8 @@ pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>
 }
 
 /// Floats: an overflow shows as an infinite or NaN output; each becomes the largest finite
-/// value of its sign (NaN: 0) with `saturated`, a non-finite r1 the isotropic (0, 1).
+/// value of its sign (NaN: 0) with `saturated`, a non-finite or zero r1 the isotropic
+/// (0, 1).
 #[inline(always)]
 fn saturate_overflow<F: Num>(fp: &mut Footprint<F>) {
     // Written out, not chained iterators: LLVM kept a chain's fold out of line.
@@ -1009,7 +1021,7 @@ fn saturate_overflow<F: Num>(fp: &mut Footprint<F>) {
     };
     fp.uv.iter_mut().chain(&mut fp.k.m).chain(&mut fp.axes.m).chain(&mut fp.step).for_each(fix);
     fix(&mut fp.lod);
-    if !(fp.major[0].is_finite() && fp.major[1].is_finite()) {
+    if !(r1.is_finite() && r2.is_finite()) || (r1 == F::ZERO && r2 == F::ZERO) {
         fp.major = [F::ZERO, F::int(1, m_frac::<F>())];
     }
 }
