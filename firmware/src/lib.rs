@@ -1,19 +1,20 @@
-//! A fixed, deterministic batch of fragments run through `footprint-core` in several number
-//! formats, shared by the firmware images (Cortex-M4F, RV32IMAC under QEMU) and the host
+//! A fixed, deterministic batch of fragments run through the mixed pipeline of
+//! `footprint-core` (`footprint_core::mixed`, decisions 39 and 42) in every number format,
+//! shared by the firmware images (Cortex-M4F, RV32IMAC under QEMU) and the host
 //! digest program, so that `firmware/run` can compare them line by line.
 //!
 //! - The batch ([`raw_fragment`]) is made with integer arithmetic only: splitmix64 draws
 //!   Q62 mantissas and block exponents, and a cube rotation composed of three plane
 //!   rotations by Pythagorean angles (cos, sin = a/c, b/c) in Q62; [`RawFragment::to`] turns
-//!   the same integers into a [`Fragment`] of any format with [`Scalar::from_q62`] (round to
-//!   nearest to the format's fraction bits), so every format sees the same fragments up to
-//!   that rounding.
+//!   the same integers into a [`mixed::Fragment`] of any format with [`mixed::Num::constant`]
+//!   (round to nearest at the format's mantissa point) and [`mixed::Block::new`]
+//!   (normalised), so every format sees the same fragments up to that rounding.
 //! - Every measured (format, effect set, eigenvector mode) is a [`Pipeline`] with its own
 //!   non-inlined entry, `<footprint_firmware::pipelines::FORMAT::SET as Pipeline>::footprint`
 //!   (a symbol of its own: `firmware/run` reads each pipeline's code size from it).
 //! - Each result is reduced to a 64-bit digest of every output field's raw bits
 //!   ([`digest`]): face, uv, K mantissas and exponent, axes, major, probe count, lod, probe
-//!   step, flags, and every probe position the result's probe iterator yields.
+//!   step and flags (the mixed pipeline has no probe iterator yet).
 //! - [`run`] prints `result FORMAT EFFECTS INDEX DIGEST` per fragment and, when the counter
 //!   counts, `cost FORMAT EFFECTS TARGET MEDIAN MIN MAX` per batch (instructions per fragment,
 //!   net of the empty measuring window) and, when the target meters its stack,
@@ -28,10 +29,8 @@ use core::fmt::{self, Write};
 
 pub mod intmath_costs;
 use core::hint::black_box;
-use fixed::types::{I16F16, I32F32, I4F12, I8F24};
-use footprint_core::math::Block;
 use footprint_core::mixed;
-use footprint_core::{Footprint, Fragment, Scalar, Table, With};
+use footprint_core::{F32Fast, Table, With};
 
 /// Fragments per batch.
 pub const N: usize = 64;
@@ -92,9 +91,10 @@ pub struct RawBlock<const K: usize> {
 }
 
 impl<const K: usize> RawBlock<K> {
-    /// The block in format `S`, each mantissa rounded to nearest.
-    pub fn to<S: Scalar>(&self) -> Block<S, K> {
-        Block::from_parts(self.q62.map(S::from_q62), self.exp)
+    /// The block in format `F`: each mantissa rounded to nearest at the mantissa point `m`,
+    /// the block normalised ([`mixed::Block::new`]).
+    pub fn to<F: mixed::Num>(&self, m: i32) -> mixed::Block<F, K> {
+        mixed::Block::new(self.q62.map(|x| F::constant(x, m)), self.exp)
     }
 }
 
@@ -216,91 +216,61 @@ pub fn raw_fragment(index: usize) -> RawFragment {
 }
 
 impl RawFragment {
-    /// The fragment in mixed format `F`: each mantissa rounded to nearest at the mantissa
-    /// point, each block normalised ([`mixed::Block::new`]).
-    pub fn to_mixed<F: mixed::Num>(&self) -> mixed::Fragment<F> {
+    /// The fragment in format `F`: each mantissa rounded to nearest at the mantissa point,
+    /// each block normalised ([`mixed::Block::new`]).
+    pub fn to<F: mixed::Num>(&self) -> mixed::Fragment<F> {
         let m = mixed::wide::m_frac::<F>();
-        fn block<F: mixed::Num, const K: usize>(b: &RawBlock<K>, m: i32) -> mixed::Block<F, K> {
-            mixed::Block::new(b.q62.map(|x| F::constant(x, m)), b.exp)
-        }
         mixed::Fragment {
-            v: block(&self.v, m),
-            dv_dx: block(&self.dv_dx, m),
-            dv_dy: block(&self.dv_dy, m),
-            n: block(&self.n, m),
-            dn_dx: block(&self.dn_dx, m),
-            dn_dy: block(&self.dn_dy, m),
-            h: block(&self.h, m),
-            b: block(&self.b, m),
-            rough: block(&self.rough, m),
+            v: self.v.to(m),
+            dv_dx: self.dv_dx.to(m),
+            dv_dy: self.dv_dy.to(m),
+            n: self.n.to(m),
+            dn_dx: self.dn_dx.to(m),
+            dn_dy: self.dn_dy.to(m),
+            h: self.h.to(m),
+            b: self.b.to(m),
+            rough: self.rough.to(m),
             rotation: self.rotation.map(|row| row.map(|x| F::constant(x, m))),
             face_size_log2: self.face_size_log2,
             max_aniso_log2: self.max_aniso_log2,
-            pixel_radius: block(&self.pixel_radius, m),
-        }
-    }
-
-    /// The fragment in format `S`.
-    pub fn to<S: Scalar>(&self) -> Fragment<S> {
-        Fragment {
-            v: self.v.to(),
-            dv_dx: self.dv_dx.to(),
-            dv_dy: self.dv_dy.to(),
-            n: self.n.to(),
-            dn_dx: self.dn_dx.to(),
-            dn_dy: self.dn_dy.to(),
-            h: self.h.to(),
-            b: self.b.to(),
-            rough: self.rough.to(),
-            rotation: self.rotation.map(|row| row.map(S::from_q62)),
-            face_size_log2: self.face_size_log2,
-            max_aniso_log2: self.max_aniso_log2,
-            pixel_radius: self.pixel_radius.to(),
+            pixel_radius: self.pixel_radius.to(m),
         }
     }
 }
 
-/// A format the batch runs in: its label and the raw bits of a value.
-pub trait Format: Scalar {
-    /// Label in `result` and `cost` lines.
-    const LABEL: &'static str;
-    /// Whether results must equal the host's bit for bit.
-    const EXACT: bool;
-    /// The raw bits (fixed: the two's-complement word sign-extended; floats: `to_bits`).
+/// A format the batch runs in: a format of the mixed pipeline, labelled by its name
+/// ([`mixed::Num::NAME`]: `fx64`, `fx32`, `fx16`, `f64`, `f32`, `f32fast`).
+pub trait Format: mixed::Num {
+    /// The raw bits (fixed: the word sign-extended; floats: `to_bits`).
     fn raw(self) -> u64;
 }
 
 macro_rules! fixed_format {
-    ($($t:ty, $label:expr;)*) => {$(
+    ($($t:ty),*) => {$(
         impl Format for $t {
-            const LABEL: &'static str = $label;
-            const EXACT: bool = true;
             fn raw(self) -> u64 {
-                self.to_bits() as i64 as u64
+                self as i64 as u64
             }
         }
     )*};
 }
-fixed_format! {
-    I16F16, "i16f16";
-    I4F12, "i4f12";
-    I8F24, "i8f24";
-    I32F32, "i32f32";
+fixed_format!(i64, i32, i16);
+
+impl Format for f64 {
+    fn raw(self) -> u64 {
+        self.to_bits()
+    }
 }
 
 impl Format for f32 {
-    const LABEL: &'static str = "f32";
-    const EXACT: bool = false;
     fn raw(self) -> u64 {
         self.to_bits() as u64
     }
 }
 
-impl Format for f64 {
-    const LABEL: &'static str = "f64";
-    const EXACT: bool = false;
+impl Format for F32Fast {
     fn raw(self) -> u64 {
-        self.to_bits()
+        self.0.to_bits() as u64
     }
 }
 
@@ -316,26 +286,21 @@ impl Digest {
     }
 }
 
-/// The digest of every output field's raw bits, and of every probe position.
-pub fn digest<S: Format>(fp: &Footprint<S>) -> u64 {
+/// The digest of every output field's raw bits.
+pub fn digest<F: Format>(fp: &mixed::Footprint<F>) -> u64 {
     let mut d = Digest(0x666f_6f74_7072_696e);
     d.word(fp.face.code() as u64);
     fp.uv.iter().for_each(|x| d.word(x.raw()));
-    fp.k.mantissa.iter().for_each(|x| d.word(x.raw()));
+    fp.k.m.iter().for_each(|x| d.word(x.raw()));
     d.int(fp.k.exponent() as i64);
-    fp.axes.mantissa.iter().for_each(|x| d.word(x.raw()));
+    fp.axes.m.iter().for_each(|x| d.word(x.raw()));
     d.int(fp.axes.exponent() as i64);
     fp.major.iter().for_each(|x| d.word(x.raw()));
-    d.word(fp.assembly.probes as u64);
-    d.word(fp.assembly.probes_log2 as u64);
-    d.word(fp.assembly.lod.raw());
-    fp.assembly.step.iter().for_each(|x| d.word(x.raw()));
+    d.word(fp.probes as u64);
+    d.word(fp.probes_log2 as u64);
+    d.word(fp.lod.raw());
+    fp.step.iter().for_each(|x| d.word(x.raw()));
     d.word(fp.flags.0 as u64);
-    for (face, uv, flags) in fp.probes() {
-        d.word(face.code() as u64);
-        uv.iter().for_each(|x| d.word(x.raw()));
-        d.word(flags.0 as u64);
-    }
     d.0
 }
 
@@ -489,7 +454,7 @@ pub trait Pipeline {
     const EFFECTS: &'static str;
     /// A fragment of the batch in the pipeline's format.
     fn input(raw: &RawFragment) -> Self::Input;
-    /// `footprint_core::footprint` (or `footprint_core::mixed::footprint`) of this pipeline.
+    /// `footprint_core::mixed::footprint` of this pipeline.
     fn footprint(f: &Self::Input) -> Self::Output;
     /// The digest of a result.
     fn digest(fp: &Self::Output) -> u64;
@@ -514,77 +479,47 @@ macro_rules! pipeline {
         pub struct $name;
 
         impl Pipeline for $name {
-            type Input = Fragment<$t>;
-            type Output = Footprint<$t>;
-            const FORMAT: &'static str = <$t as Format>::LABEL;
-            const EFFECTS: &'static str = $label;
-            fn input(raw: &RawFragment) -> Fragment<$t> {
-                raw.to::<$t>()
-            }
-            #[inline(never)]
-            fn footprint(f: &Fragment<$t>) -> Footprint<$t> {
-                footprint_core::footprint::<$t, $effects, $eig>(f)
-            }
-            fn digest(fp: &Footprint<$t>) -> u64 {
-                digest(fp)
-            }
-        }
-    };
-}
-
-macro_rules! mixed_pipeline {
-    ($name:ident, $t:ty, $effects:ty, $eig:ty, $label:expr, $doc:expr) => {
-        #[doc = $doc]
-        #[derive(Clone, Copy, Debug)]
-        pub struct $name;
-
-        impl Pipeline for $name {
             type Input = mixed::Fragment<$t>;
             type Output = mixed::Footprint<$t>;
-            const FORMAT: &'static str = <$t as MixedFormat>::LABEL;
+            const FORMAT: &'static str = <$t as mixed::Num>::NAME;
             const EFFECTS: &'static str = $label;
             fn input(raw: &RawFragment) -> mixed::Fragment<$t> {
-                raw.to_mixed::<$t>()
+                raw.to::<$t>()
             }
             #[inline(never)]
             fn footprint(f: &mixed::Fragment<$t>) -> mixed::Footprint<$t> {
                 footprint_core::mixed::footprint::<$t, $effects, $eig>(f)
             }
             fn digest(fp: &mixed::Footprint<$t>) -> u64 {
-                mixed_digest(fp)
+                digest(fp)
             }
         }
     };
 }
 
 macro_rules! pipelines {
-    ($pipeline:ident: $($format:ident: $t:ty;)*) => {$(
+    ($($format:ident: $t:ty;)*) => {$(
         #[doc = concat!("The measured pipelines in `", stringify!($format), "`.")]
         pub mod $format {
             use super::super::*;
             use footprint_core::{effects, eigen::Exact};
-            $pipeline!(Aperture, $t, effects::Aperture, Eig, APERTURE, "Aperture only, table 10.");
-            $pipeline!(Curvature, $t, effects::Curved, Eig, CURVATURE, "Aperture and curvature, table 10.");
-            $pipeline!(CurvatureBump, $t, CurvedBump, Eig, CURVED_BUMP, "Curvature and bump, table 10.");
-            $pipeline!(All, $t, effects::Full, Eig, FULL, "Every effect, table 10.");
-            $pipeline!(AllExact, $t, effects::Full, Exact, FULL_EXACT, "Every effect, exact eigenvectors.");
+            pipeline!(Aperture, $t, effects::Aperture, Eig, APERTURE, "Aperture only, table 10.");
+            pipeline!(Curvature, $t, effects::Curved, Eig, CURVATURE, "Aperture and curvature, table 10.");
+            pipeline!(CurvatureBump, $t, CurvedBump, Eig, CURVED_BUMP, "Curvature and bump, table 10.");
+            pipeline!(All, $t, effects::Full, Eig, FULL, "Every effect, table 10.");
+            pipeline!(AllExact, $t, effects::Full, Exact, FULL_EXACT, "Every effect, exact eigenvectors.");
         }
     )*};
 }
 
 /// Every measured pipeline: a module per format, a type per effect set.
 pub mod pipelines {
-    pipelines! { mixed_pipeline:
+    pipelines! {
         fx32: i32;
         fx16: i16;
-        mixed_f32: f32;
-    }
-    pipelines! { pipeline:
-        i16f16: fixed::types::I16F16;
-        i4f12: fixed::types::I4F12;
-        i8f24: fixed::types::I8F24;
-        i32f32: fixed::types::I32F32;
+        fx64: i64;
         float32: f32;
+        f32fast: footprint_core::F32Fast;
         float64: f64;
     }
 }
@@ -595,58 +530,10 @@ pub trait Visit {
     fn visit<P: Pipeline>(&mut self) -> bool;
 }
 
-/// A format of the mixed pipeline the batch runs in (decision 39).
-pub trait MixedFormat: mixed::Num {
-    /// Label in `result` and `cost` lines.
-    const LABEL: &'static str;
-    /// The raw bits (fixed: the word sign-extended; floats: `to_bits`).
-    fn raw(self) -> u64;
-}
-
-impl MixedFormat for i32 {
-    const LABEL: &'static str = "fx32";
-    fn raw(self) -> u64 {
-        self as i64 as u64
-    }
-}
-
-impl MixedFormat for i16 {
-    const LABEL: &'static str = "fx16";
-    fn raw(self) -> u64 {
-        self as i64 as u64
-    }
-}
-
-impl MixedFormat for f32 {
-    const LABEL: &'static str = "mixed-f32";
-    fn raw(self) -> u64 {
-        self.to_bits() as u64
-    }
-}
-
-/// The digest of every output field of a mixed-pipeline footprint (its probe iterator is
-/// not yet part of the mixed pipeline).
-pub fn mixed_digest<F: MixedFormat>(fp: &mixed::Footprint<F>) -> u64 {
-    let mut d = Digest(0x666f_6f74_7072_696e);
-    d.word(fp.face.code() as u64);
-    fp.uv.iter().for_each(|x| d.word(x.raw()));
-    fp.k.m.iter().for_each(|x| d.word(x.raw()));
-    d.int(fp.k.exponent() as i64);
-    fp.axes.m.iter().for_each(|x| d.word(x.raw()));
-    d.int(fp.axes.exponent() as i64);
-    fp.major.iter().for_each(|x| d.word(x.raw()));
-    d.word(fp.probes as u64);
-    d.word(fp.probes_log2 as u64);
-    d.word(fp.lod.raw());
-    fp.step.iter().for_each(|x| d.word(x.raw()));
-    d.word(fp.flags.0 as u64);
-    d.0
-}
-
 /// Which formats an image runs (all, unless a build limits them).
 #[derive(Clone, Copy, Debug)]
 pub struct Formats {
-    /// f32 (hardware on the M4F, soft on RV32).
+    /// f32 and f32fast (hardware on the M4F, soft on RV32).
     pub f32: bool,
     /// f64 (soft on both targets).
     pub f64: bool,
@@ -654,7 +541,7 @@ pub struct Formats {
 
 /// Visits every pipeline the build runs: effect set by effect set (aperture, curvature,
 /// curvature + bump, every effect, every effect with exact eigenvectors), each in every
-/// format (fixed point first: i16f16, i4f12, i8f24, i32f32, then f32, f64). Returns whether
+/// format (fixed point first: fx32, fx16, fx64, then f32, f32fast, f64). Returns whether
 /// every visit went well.
 pub fn each_pipeline(v: &mut impl Visit, formats: Formats) -> bool {
     use pipelines::*;
@@ -662,13 +549,10 @@ pub fn each_pipeline(v: &mut impl Visit, formats: Formats) -> bool {
         ($set:ident) => {{
             let mut ok = v.visit::<fx32::$set>();
             ok &= v.visit::<fx16::$set>();
-            ok &= v.visit::<i16f16::$set>();
-            ok &= v.visit::<i4f12::$set>();
-            ok &= v.visit::<i8f24::$set>();
-            ok &= v.visit::<i32f32::$set>();
+            ok &= v.visit::<fx64::$set>();
             if formats.f32 {
                 ok &= v.visit::<float32::$set>();
-                ok &= v.visit::<mixed_f32::$set>();
+                ok &= v.visit::<f32fast::$set>();
             }
             if formats.f64 {
                 ok &= v.visit::<float64::$set>();

@@ -1,10 +1,11 @@
 //! The batch on the host (std): the same `result` lines as the firmware images, from the
 //! same library code, for `firmware/run` to compare against.
-//! `host-digest --show` prints a readable summary of the i16f16 and f64 results instead;
+//! `host-digest --show` prints a readable summary of the fx32 and f64 results instead;
 //! `host-digest --pipelines` prints `pipeline FORMAT EFFECTS TYPE` per measured pipeline, the
 //! type whose `Pipeline::footprint` entry `firmware/run` sizes in the images.
 
-use footprint_core::{Aperture, Effects, Full, Scalar};
+use footprint_core::mixed::{self, Num};
+use footprint_core::{Aperture, Effects, Full};
 use footprint_firmware::{each_pipeline, raw_fragment, Eig, Formats, NoCounter, Pipeline, Visit, N};
 use std::io::Write;
 
@@ -18,18 +19,18 @@ impl Visit for List {
     }
 }
 
-fn show<S: Scalar, E: Effects>(label: &str) {
+fn show<F: Num, E: Effects>(label: &str) {
     for i in 0..N {
-        let fp = footprint_core::footprint::<S, E, Eig>(&raw_fragment(i).to::<S>());
+        let fp = mixed::footprint::<F, E, Eig>(&raw_fragment(i).to::<F>());
         let flags: Vec<_> = fp.flags.names().collect();
         println!(
             "{label} {i:2} face {} uv {:?} axes {:?}*2^{} probes {} lod {:?} flags {:?}",
             fp.face.name(),
             fp.uv,
-            fp.axes.mantissa,
+            fp.axes.m,
             fp.axes.exponent(),
-            fp.assembly.probes,
-            fp.assembly.lod,
+            fp.probes,
+            fp.lod,
             flags
         );
     }
@@ -37,9 +38,9 @@ fn show<S: Scalar, E: Effects>(label: &str) {
 
 fn main() {
     if std::env::args().nth(1).as_deref() == Some("--show") {
-        show::<fixed::types::I16F16, Aperture>("i16f16 aperture");
+        show::<i32, Aperture>("fx32 aperture");
         show::<f64, Aperture>("f64 aperture");
-        show::<fixed::types::I16F16, Full>("i16f16 curvature+bump+rotation");
+        show::<i32, Full>("fx32 curvature+bump+rotation");
         show::<f64, Full>("f64 curvature+bump+rotation");
         return;
     }
