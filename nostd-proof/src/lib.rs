@@ -1,18 +1,17 @@
-//! Runs every stage of footprint-core on inputs the compiler cannot see (`black_box`), in
-//! every effect set and eigenvector mode, for one format at a time. The entry points the
-//! binaries call are `#[inline]`: compiled in each binary, not also in this library, which
-//! each negative control's feature set rebuilds (28 s each otherwise).
+//! Runs every stage of footprint-core's pipeline (the mixed pipeline, decisions 39 and 42) on
+//! inputs the compiler cannot see (`black_box`), in every effect set and eigenvector mode,
+//! for one format at a time. The entry points the binaries call are `#[inline]` or generic:
+//! compiled in each binary, not also in this library, which each negative control's
+//! feature set rebuilds (28 s each otherwise).
 #![no_std]
 #![deny(unsafe_code)]
 
 use core::hint::black_box;
 use core::mem::size_of;
-use fixed::types::{I16F16, I1F15, I32F32, I4F12, I8F24};
-use footprint_core::math::Block;
 use footprint_core::mixed::pipeline::{Sink, Stage};
 use footprint_core::mixed::wide::Wide;
 use footprint_core::mixed::{self, Num};
-use footprint_core::{Aperture, Curved, Exact, Exponent, F32Fast, Footprint, Fragment, Full, Scalar, Table, With};
+use footprint_core::{Aperture, Curved, Exact, Exponent, F32Fast, Full, Table, With};
 
 /// Whether format `F`'s blocks and wide terms hold their values alone: no exponent carried,
 /// none stored.
@@ -44,46 +43,6 @@ const _: () = assert!(
 #[cfg(feature = "planted-exponent")]
 const _: () = assert!(carries_no_exponent::<i32>(), "a float pipeline carries an exponent");
 
-/// A fragment whose every mantissa comes through `black_box`.
-pub fn opaque_fragment<S: Scalar>(seed: S) -> Fragment<S> {
-    let m = |_: u8| black_box(seed);
-    let v3 = |i| Block::from_parts([m(i), m(i + 1), m(i + 2)], black_box(0));
-    Fragment {
-        v: v3(0),
-        dv_dx: v3(3),
-        dv_dy: v3(6),
-        n: v3(9),
-        dn_dx: v3(12),
-        dn_dy: v3(15),
-        h: v3(18),
-        b: Block::from_parts([m(21), m(22)], black_box(0)),
-        rough: v3(23),
-        rotation: [[m(26), m(27), m(28)], [m(29), m(30), m(31)], [m(32), m(33), m(34)]],
-        face_size_log2: black_box(9),
-        max_aniso_log2: black_box(4),
-        pixel_radius: Block::from_parts([m(35)], black_box(0)),
-    }
-}
-
-fn consume<S: Scalar>(fp: Footprint<S>) {
-    black_box(fp);
-    for probe in fp.probes() {
-        black_box(probe);
-    }
-}
-
-/// Every effect set (the four named, and curvature + bump) and every eigenvector mode.
-pub fn exercise<S: Scalar>(seed: S) {
-    let f = opaque_fragment(seed);
-    consume(footprint_core::footprint::<S, Aperture, Table<10>>(&f));
-    consume(footprint_core::footprint::<S, Curved, Table<16>>(&f));
-    consume(footprint_core::footprint::<S, With<true, true, false>, Table<32>>(&f));
-    consume(footprint_core::footprint::<S, With<false, false, true>, Table<64>>(&f));
-    consume(footprint_core::footprint::<S, Full, Exact>(&f));
-    consume(footprint_core::footprint::<S, Full, Table<10>>(&f));
-    black_box(footprint_core::trace::<S, Full, Table<10>>(&f));
-}
-
 /// A mixed-pipeline fragment whose every mantissa and exponent comes through `black_box`.
 pub fn opaque_mixed<F: Num>(seed: F) -> mixed::Fragment<F> {
     let m = |_: u8| black_box(seed);
@@ -103,17 +62,6 @@ pub fn opaque_mixed<F: Num>(seed: F) -> mixed::Fragment<F> {
         max_aniso_log2: black_box(4),
         pixel_radius: mixed::Block::new([m(35)], black_box(0)),
     }
-}
-
-/// The mixed pipeline (decision 39) in every effect set and eigenvector mode.
-pub fn exercise_mixed<F: Num>(seed: F) {
-    let f = opaque_mixed(seed);
-    black_box(mixed::footprint::<F, Aperture, Table<10>>(&f));
-    black_box(mixed::footprint::<F, Curved, Table<16>>(&f));
-    black_box(mixed::footprint::<F, With<true, true, false>, Table<32>>(&f));
-    black_box(mixed::footprint::<F, With<false, false, true>, Table<64>>(&f));
-    black_box(mixed::footprint::<F, Full, Exact>(&f));
-    black_box(mixed::footprint::<F, Full, Table<10>>(&f));
 }
 
 /// A sink that builds and keeps every stage `trace` tells.
@@ -190,29 +138,21 @@ pub fn exercise_intmath() {
     black_box(intmath::sqrt_floor(black_box(1 << 40)));
 }
 
-/// The core in every fixed format, and `intmath`.
+/// The core in every fixed format (fx64, fx32, fx16), and `intmath`.
 #[inline]
 pub fn exercise_fixed() {
     exercise_intmath();
-    exercise(I32F32::from_bits(1 << 30));
-    exercise(I16F16::from_bits(1 << 14));
-    exercise(I8F24::from_bits(1 << 22));
-    exercise(I4F12::from_bits(1 << 10));
-    exercise(I1F15::from_bits(1 << 13));
-    exercise_mixed(1i64 << 61);
-    exercise_mixed(1i32 << 29);
-    exercise_mixed(1i16 << 13);
+    exercise_mixed_all(1i64 << 61);
+    exercise_mixed_all(1i32 << 29);
+    exercise_mixed_all(1i16 << 13);
 }
 
-/// The core in every float format.
+/// The core in every float format (f64, f32, f32fast).
 #[inline]
 pub fn exercise_floats() {
-    exercise(0.25f64);
-    exercise(0.25f32);
-    exercise(footprint_core::F32Fast(0.25));
-    exercise_mixed(0.25f64);
-    exercise_mixed(0.25f32);
-    exercise_mixed(footprint_core::F32Fast(0.25));
+    exercise_mixed_all(0.25f64);
+    exercise_mixed_all(0.25f32);
+    exercise_mixed_all(F32Fast(0.25));
 }
 
 /// Calls a function that is never defined: any panic path left after optimisation fails

@@ -1,4 +1,5 @@
-//! The core in every format (floats included): links only if no panic path survives.
+//! The core in every format (fx64, fx32, fx16, f64, f32, f32fast): links only if no panic
+//! path survives.
 #![no_std]
 #![no_main]
 

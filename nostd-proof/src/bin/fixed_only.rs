@@ -1,5 +1,5 @@
-//! The core in the fixed formats only: its riscv32imac build must link no soft-float
-//! routine, and no panic path.
+//! The core in the fixed formats only (fx64, fx32, fx16): its riscv32imac build must link
+//! no soft-float routine, and no panic path.
 #![no_std]
 #![no_main]
 
