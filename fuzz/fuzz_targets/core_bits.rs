@@ -1,21 +1,17 @@
 //! The core fed raw bit patterns: every mantissa, exponent and size field straight from the
 //! fuzzer's bytes (floats: any bit pattern, non-finite included). Any panic (overflow checks
-//! are on) is a finding. The first byte picks the pipeline:
-//! - below 128, today's (`footprint_core::footprint`) in each fixed format and in f32 and
-//!   f64, several effect sets and tables;
-//! - from 128, the mixed pipeline (decision 39, `footprint_core::mixed`) in fx16, fx32,
-//!   fx64, f32, f64 and f32fast, every effect set, each with one of the eigenvector modes
-//!   table 10, table 64 and exact, through `footprint` and through `trace` with a sink that
-//!   builds, keeps and counts every stage; the traced footprint must equal the untraced one.
-//!   Blocks go in as the input gives them (unnormalised) or as `Block::new` normalises them,
-//!   the form the pipeline documents: it must not panic on either.
+//! are on) is a finding. The pipeline is the mixed one (decisions 39 and 42,
+//! `footprint_core::mixed`); the first byte picks its format (fx16, fx32, fx64, f32, f64,
+//! f32fast: byte % 6) and whether blocks go in as the input gives them (unnormalised) or as
+//! `Block::new` normalises them, the form the pipeline documents (byte / 6 % 2): it must not
+//! panic on either. Every effect set runs, each with one of the eigenvector modes table 10,
+//! table 64 and exact, through `footprint` and through `trace` with a sink that builds,
+//! keeps and counts every stage; the traced footprint must equal the untraced one.
 #![no_main]
 
-use fixed::types::{I16F16, I1F15, I32F32, I4F12, I8F24};
-use footprint_core::math::Block;
 use footprint_core::mixed::pipeline::{Sink, Stage};
 use footprint_core::mixed::{self, Eigenvectors, Num};
-use footprint_core::{Aperture, Curved, Effects, Exact, Exponent, F32Fast, Fragment, Full, Scalar, Table, With};
+use footprint_core::{Aperture, Curved, Effects, Exact, Exponent, F32Fast, Full, Table, With};
 use libfuzzer_sys::fuzz_target;
 use std::hint::black_box;
 
@@ -30,36 +26,6 @@ fn words(data: &[u8]) -> impl Fn(usize) -> u64 + '_ {
     }
 }
 
-/// A fragment whose every mantissa, exponent and size comes from the input words.
-fn fragment<S: Scalar>(w: &impl Fn(usize) -> u64, m: impl Fn(u64) -> S) -> Fragment<S> {
-    let e = |i: usize| w(100 + i) as i32;
-    let v3 = |i: usize, exp: i32| Block::from_parts([m(w(i)), m(w(i + 1)), m(w(i + 2))], exp);
-    Fragment {
-        v: v3(0, e(0)),
-        dv_dx: v3(3, e(1)),
-        dv_dy: v3(6, e(2)),
-        n: v3(9, e(3)),
-        dn_dx: v3(12, e(4)),
-        dn_dy: v3(15, e(5)),
-        h: v3(18, e(6)),
-        b: Block::from_parts([m(w(21)), m(w(22))], e(7)),
-        rough: v3(23, e(8)),
-        rotation: [[m(w(26)), m(w(27)), m(w(28))], [m(w(29)), m(w(30)), m(w(31))], [m(w(32)), m(w(33)), m(w(34))]],
-        face_size_log2: w(36) as u32,
-        max_aniso_log2: (w(36) >> 32) as u32,
-        pixel_radius: Block::from_parts([m(w(35))], e(9)),
-    }
-}
-
-fn exercise<S: Scalar>(f: &Fragment<S>) {
-    let fp = footprint_core::footprint::<S, Full, Table<10>>(f);
-    for probe in fp.probes().take(64) {
-        black_box(probe);
-    }
-    black_box(footprint_core::footprint::<S, With<true, false, false>, Exact>(f));
-    black_box(footprint_core::footprint::<S, With<false, true, false>, Table<64>>(f));
-}
-
 /// A mixed block of raw mantissas and exponent: as given, or normalised by `Block::new`.
 fn mixed_block<F: Num, const N: usize>(m: [F; N], e: i32, normalise: bool) -> mixed::Block<F, N> {
     if normalise {
@@ -69,8 +35,9 @@ fn mixed_block<F: Num, const N: usize>(m: [F; N], e: i32, normalise: bool) -> mi
     }
 }
 
-/// A mixed-pipeline fragment laid out as [`fragment`]'s: the same words give the mantissas
-/// (their low bits, or a float's bit pattern), the exponents (raw i32) and the sizes (raw).
+/// A mixed-pipeline fragment from the input words: the mantissas (their low bits, or a
+/// float's bit pattern) from words 0-35, the exponents (raw i32) from words 100-109, the
+/// sizes (raw) from word 36.
 fn mixed_fragment<F: Num>(w: &impl Fn(usize) -> u64, m: impl Fn(u64) -> F, normalise: bool) -> mixed::Fragment<F> {
     let e = |i: usize| w(100 + i) as i32;
     let v3 = |i: usize, exp: i32| mixed_block([m(w(i)), m(w(i + 1)), m(w(i + 2))], exp, normalise);
@@ -130,27 +97,14 @@ fn mixed_exercise<F: Num>(w: &impl Fn(usize) -> u64, m: impl Fn(u64) -> F, norma
 fuzz_target!(|data: &[u8]| {
     let Some((&which, rest)) = data.split_first() else { return };
     let w = words(rest);
-    if which >= 128 {
-        // 128 selectors: the format (6), then raw or normalised blocks.
-        let pick = which - 128;
-        let normalise = pick / 6 % 2 == 1;
-        match pick % 6 {
-            0 => mixed_exercise(&w, |x| x as i16, normalise),
-            1 => mixed_exercise(&w, |x| x as i32, normalise),
-            2 => mixed_exercise(&w, |x| x as i64, normalise),
-            3 => mixed_exercise(&w, |x| f32::from_bits(x as u32), normalise),
-            4 => mixed_exercise(&w, f64::from_bits, normalise),
-            _ => mixed_exercise(&w, |x| F32Fast(f32::from_bits(x as u32)), normalise),
-        }
-        return;
-    }
-    match which % 7 {
-        0 => exercise(&fragment(&w, |x| I16F16::from_bits(x as i32))),
-        1 => exercise(&fragment(&w, |x| I8F24::from_bits(x as i32))),
-        2 => exercise(&fragment(&w, |x| I32F32::from_bits(x as i64))),
-        3 => exercise(&fragment(&w, |x| I4F12::from_bits(x as i16))),
-        4 => exercise(&fragment(&w, |x| I1F15::from_bits(x as i16))),
-        5 => exercise(&fragment(&w, |x| f32::from_bits(x as u32))),
-        _ => exercise(&fragment(&w, f64::from_bits)),
+    // Every selector byte: the format (6), then raw or normalised blocks.
+    let normalise = which / 6 % 2 == 1;
+    match which % 6 {
+        0 => mixed_exercise(&w, |x| x as i16, normalise),
+        1 => mixed_exercise(&w, |x| x as i32, normalise),
+        2 => mixed_exercise(&w, |x| x as i64, normalise),
+        3 => mixed_exercise(&w, |x| f32::from_bits(x as u32), normalise),
+        4 => mixed_exercise(&w, f64::from_bits, normalise),
+        _ => mixed_exercise(&w, |x| F32Fast(f32::from_bits(x as u32)), normalise),
     }
 });
