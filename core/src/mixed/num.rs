@@ -24,7 +24,8 @@ pub trait Num: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static {
     const BITS: i32;
     /// Zero.
     const ZERO: Self;
-    /// Zero of the accumulator.
+    /// Zero of the accumulator, the start of every sum (floats: -0.0, the identity of
+    /// float addition, so that a sum's first addition folds away; it compares equal to 0).
     const ACC_ZERO: Self::Acc;
 
     /// The exact product (floats: rounded).
@@ -273,7 +274,9 @@ macro_rules! impl_fixed {
                 // then right by a constant to the mantissa's bit M - 1 (the floor).
                 const TOP: u32 = <$acc>::BITS - 1;
                 let bits = a.iter().fold(0, |acc, x| acc | (*x ^ (*x >> TOP)) as $uacc);
-                if a.iter().fold(0, |acc, x| acc | *x) == 0 {
+                // No significant bit: every value is 0 or -1 (then m = -1 below), the rare
+                // case that needs a second look.
+                if bits == 0 && a.iter().all(|x| *x == 0) {
                     return None;
                 }
                 let zeros = bits.leading_zeros(); // at least 1: the sign bit

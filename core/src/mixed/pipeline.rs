@@ -183,6 +183,9 @@ fn frame<F: Num>(n: &[F; 3], h: &[F; 3], flags: &mut Flags) -> Frame<F> {
     let normalised_cross = |a: &[F; 3]| F::normalise(cross(a, n), 2 * m);
     let parallel = match normalised_cross(h) {
         None => None,
+        // |c|^2 >= 1/4 (c normalised, floored @T exactly there) and |h|^2 |n|^2 2^-20 <
+        // 9 2^-20 (h, n normalised): for k >= -7 the test passes without comparing.
+        Some((c, k)) if F::Exp::CARRIED && k >= -7 => Some(c),
         Some((c, k)) => {
             // |c|^2 2^2k against |h|^2 |n|^2 2^-20: both @T, compared exactly.
             let cc = Wide { a: F::requant(dot(&c, &c), t - 2 * m), e: F::Exp::new(2 * k) };
@@ -214,13 +217,14 @@ fn frame<F: Num>(n: &[F; 3], h: &[F; 3], flags: &mut Flags) -> Frame<F> {
 }
 
 /// `x y 2^k` for words `x` @`fx` and `y` @`fy`, at the wide point (floor; exact where
-/// `fx + fy - k <= T`): one shift in fixed point, a multiply by `2^k` in floats.
+/// `fx + fy - k <= T`): one shift in fixed point; in floats `x (y 2^k)`, the factor on `y`
+/// (every caller's `y` is a dot product shared by the components, so it is scaled once).
 #[inline(always)]
 fn prod<F: Num>(x: F, fx: i32, y: F, fy: i32, k: i32) -> F::Acc {
     if F::Exp::CARRIED {
         F::requant(F::mul(x, y), t_frac::<F>() - fx - fy + k)
     } else {
-        F::times_pow2(F::mul(x, y), k)
+        F::mul(x, F::narrow(F::times_pow2(F::widen(y), k)))
     }
 }
 
@@ -413,6 +417,9 @@ fn j0<F: Num>(s: &FaceSample<F>, x: &[F; 3]) -> [F::Acc; 2] {
     let FaceAxes { major, s_axis, s_sign, t_axis, t_sign } = s.face.axes();
     let negate = !s.face.is_negative();
     let at = |i: usize| x.get(i).copied().unwrap_or(F::ZERO);
+    // The signs go into the factors, both products exact: `s_i x_i` as x_i times the word
+    // `s_i` @M (the shift to 2M, one multiply, no negation), `-sgn(r_m) u x_m` as x_m
+    // times `-sgn(r_m) u` (|u| <= 1: its negation fits).
     let row = |axis: usize, sign: i8, coord: F| {
         let along = signed::<F>(F::requant(F::widen(at(axis)), m), sign);
         let across = F::mul(coord, at(major));
@@ -434,9 +441,21 @@ fn project<F: Num>(s: &FaceSample<F>, x: &Block<F, 3>) -> Block<F, 2> {
 #[inline(always)]
 fn jacobian<F: Num>(s: &FaceSample<F>, a: &[[F; 3]; 3]) -> [[F; 3]; 2] {
     let m = m_frac::<F>();
-    let columns = each3(|j| j0(s, &each3(|i| a[i][j])));
-    let entry = |row: usize, j: usize| word::<F>(columns[j][row], 2 * m, m - 1);
-    [each3(|j| entry(0, j)), each3(|j| entry(1, j))]
+    // Row by row (the same entries as J0 of each column): A's rows picked by the face's
+    // axes, no column gathered.
+    let FaceAxes { major, s_axis, s_sign, t_axis, t_sign } = s.face.axes();
+    let negate = !s.face.is_negative();
+    let a_row = |i: usize| a.get(i).copied().unwrap_or([F::ZERO; 3]);
+    let a_major = a_row(major);
+    let row = |axis: usize, sign: i8, coord: F| {
+        let a_axis = a_row(axis);
+        each3(|j| {
+            let along = signed::<F>(F::requant(F::widen(a_axis[j]), m), sign);
+            let across = F::mul(coord, a_major[j]);
+            word::<F>(F::add(along, if negate { F::neg(across) } else { across }), 2 * m, m - 1)
+        })
+    };
+    [row(s_axis, s_sign, s.uv[0]), row(t_axis, t_sign, s.uv[1])]
 }
 
 /// `P x` for P from [`jacobian`]: each row an exact dot product @(2M-1) (|.| < 12),
@@ -557,8 +576,10 @@ fn eigen<F: Num, E: Effects, V: Eigenvectors>(f: &Block<F, 8>, flags: &mut Flags
 }
 
 /// The table entry of a nonzero normalised pair (c - a, 2b) @M: the number of split angles
-/// g_k with `|2b| cos 2g_k > |c - a| sin 2g_k` (exact products @2M, binary search over the
-/// T - 1 splits: ceil(log2 T) comparisons).
+/// g_k with `|2b| cos 2g_k > |c - a| sin 2g_k` (exact products @2M; the test holds for a
+/// prefix of the T - 1 increasing splits, so a binary search finds the count: the
+/// branch-free form whose halvings depend on T alone, unrolled, floor(log2 (T - 1)) + 1
+/// comparisons).
 #[inline(always)]
 pub fn table_entry<F: Num, const T: usize>(d: F, b2: F) -> usize {
     let consts = F::table::<T>();
@@ -568,16 +589,16 @@ pub fn table_entry<F: Num, const T: usize>(d: F, b2: F) -> usize {
         let sin = consts.split_sin.get(k).copied().unwrap_or(F::ZERO);
         F::mul(ab, cos) > F::mul(ad, sin)
     };
-    let (mut lo, mut hi) = (0, T - 1);
-    while lo < hi {
-        let mid = (lo + hi) / 2;
-        if passes(mid) {
-            lo = mid + 1;
-        } else {
-            hi = mid;
+    // The count lies in [base, base + size]; each halving keeps it there.
+    let (mut base, mut size) = (0, T - 1);
+    while size > 1 {
+        let half = size / 2;
+        if passes(base + half) {
+            base += half;
         }
+        size -= half;
     }
-    lo.min(T - 1)
+    (base + passes(base) as usize).min(T - 1)
 }
 
 impl<const T: usize> Eigenvectors for Table<T> {
@@ -651,7 +672,9 @@ fn assemble<F: Num>(axes: &[Real<F>; 2], major: &[F; 2], fs: u32, aniso: u32, fl
         }
     };
     let m = m_frac::<F>();
-    let step = major.map(|r| plain(Wide::product(axes[0].v(), m, r, m, axes[0].e).scaled(-(k as i32)), p, flags));
+    // Written out, not `major.map`: LLVM kept the map out of line.
+    let step_of = |r: F| Wide::product(axes[0].v(), m, r, m, axes[0].e).scaled(-(k as i32));
+    let step = [plain(step_of(major[0]), p, flags), plain(step_of(major[1]), p, flags)];
     (k, lod, step)
 }
 
@@ -690,33 +713,45 @@ pub fn degenerate<F: Num>(face_size_log2: u32, flags: Flags) -> Footprint<F> {
     }
 }
 
-/// Whether every value is finite (always, in fixed point). A float's `x - x` is exactly 0
-/// when x is finite and NaN otherwise, so one comparison checks a sum of them (two
-/// operations per value, where a finiteness test is three or four on an FPU).
+/// `acc` plus `x 0` for every value: a float's `x 0` is exactly (+-)0 when x is finite and
+/// NaN otherwise, so one comparison of the sum with 0 checks them all (one multiply-add per
+/// value, VMLA on the M4F; the sum of zeros is never NaN by itself). Fixed point: `acc`.
+#[inline(always)]
+fn zero_or_nan<F: Num>(acc: F::Acc, xs: &[F]) -> F::Acc {
+    if F::Exp::CARRIED {
+        return acc;
+    }
+    xs.iter().fold(acc, |acc, x| F::add(acc, F::mul(*x, F::ZERO)))
+}
+
+/// Whether every value is finite (always, in fixed point), by [`zero_or_nan`].
 #[inline(always)]
 fn finite<F: Num>(xs: &[F]) -> bool {
+    F::Exp::CARRIED || zero_or_nan(F::ACC_ZERO, xs) == F::ACC_ZERO
+}
+
+/// Whether every value the effect set reads is finite (always, in fixed point): one sum of
+/// [`zero_or_nan`] over all of them, one comparison.
+#[inline(always)]
+fn inputs_finite<F: Num, E: Effects>(f: &Fragment<F>) -> bool {
     if F::Exp::CARRIED {
         return true;
     }
-    let zero_or_nan = |x: &F| F::add(F::widen(*x), F::neg(F::widen(*x)));
-    xs.iter().fold(F::ACC_ZERO, |acc, x| F::add(acc, zero_or_nan(x))) == F::ACC_ZERO
-}
-
-/// Whether every value the effect set reads is finite (always, in fixed point).
-#[inline(always)]
-fn inputs_finite<F: Num, E: Effects>(f: &Fragment<F>) -> bool {
-    let mut ok =
-        finite(&f.v.m) & finite(&f.dv_dx.m) & finite(&f.dv_dy.m) & finite(&f.n.m) & f.pixel_radius.v().is_finite();
+    let mut acc = F::ACC_ZERO;
+    for xs in [&f.v.m, &f.dv_dx.m, &f.dv_dy.m, &f.n.m] {
+        acc = zero_or_nan(acc, xs);
+    }
+    acc = zero_or_nan(acc, &f.pixel_radius.m);
     if E::CURVATURE {
-        ok &= finite(&f.dn_dx.m) & finite(&f.dn_dy.m);
+        acc = zero_or_nan(zero_or_nan(acc, &f.dn_dx.m), &f.dn_dy.m);
     }
     if E::BUMP {
-        ok &= finite(&f.h.m) & finite(&f.b.m) & finite(&f.rough.m);
+        acc = zero_or_nan(zero_or_nan(zero_or_nan(acc, &f.h.m), &f.b.m), &f.rough.m);
     }
     if E::ROTATION {
-        ok &= finite(f.rotation.as_flattened());
+        acc = zero_or_nan(acc, f.rotation.as_flattened());
     }
-    ok
+    acc == F::ACC_ZERO
 }
 
 /// A block with its exponent made relative to `base` (the group's base vector).
