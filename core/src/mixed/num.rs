@@ -24,8 +24,7 @@ pub trait Num: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static {
     const BITS: i32;
     /// Zero.
     const ZERO: Self;
-    /// Zero of the accumulator, the start of every sum (floats: -0.0, the identity of
-    /// float addition, so that a sum's first addition folds away; it compares equal to 0).
+    /// Zero of the accumulator.
     const ACC_ZERO: Self::Acc;
 
     /// The exact product (floats: rounded).

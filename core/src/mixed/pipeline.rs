@@ -447,13 +447,14 @@ fn jacobian<F: Num>(s: &FaceSample<F>, a: &[[F; 3]; 3]) -> [[F; 3]; 2] {
     let negate = !s.face.is_negative();
     let a_row = |i: usize| a.get(i).copied().unwrap_or([F::ZERO; 3]);
     let a_major = a_row(major);
+    // The signs go into the factors, once per row, both products exact: `s_i A_ij` as A_ij
+    // times the word `s_i` @M (the shift to 2M as a multiply), `-sgn(r_m) u A_mj` as A_mj
+    // times `-sgn(r_m) u` (|u| <= 1: its negation fits).
     let row = |axis: usize, sign: i8, coord: F| {
         let a_axis = a_row(axis);
-        each3(|j| {
-            let along = signed::<F>(F::requant(F::widen(a_axis[j]), m), sign);
-            let across = F::mul(coord, a_major[j]);
-            word::<F>(F::add(along, if negate { F::neg(across) } else { across }), 2 * m, m - 1)
-        })
+        let s = F::int(if sign < 0 { -1 } else { 1 }, m);
+        let coord = if negate { F::narrow(F::neg(F::widen(coord))) } else { coord };
+        each3(|j| word::<F>(F::add(F::mul(s, a_axis[j]), F::mul(coord, a_major[j])), 2 * m, m - 1))
     };
     [row(s_axis, s_sign, s.uv[0]), row(t_axis, t_sign, s.uv[1])]
 }
