@@ -1049,3 +1049,89 @@ fn saturate_overflow<F: Num>(fp: &mut Footprint<F>) {
         fp.major = [F::ZERO, F::int(1, m_frac::<F>())];
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// xorshift64: the tests' numbers.
+    fn next(r: &mut u64) -> u64 {
+        *r ^= *r << 13;
+        *r ^= *r >> 7;
+        *r ^= *r << 17;
+        *r
+    }
+
+    /// The unrolled table search counts the splits the test passes, as a linear scan does,
+    /// for pairs of every sign and size (fixed and float, 10 and 16 entries).
+    macro_rules! table_search_counts_the_passing_splits {
+        ($name:ident, $t:ty, $make:expr) => {
+            #[test]
+            fn $name() {
+                fn check<const T: usize>(d: $t, b2: $t) {
+                    let consts = <$t as Num>::table::<T>();
+                    let (ad, ab) = (<$t as Num>::narrow(magnitude(d)), <$t as Num>::narrow(magnitude(b2)));
+                    let linear = (0..T - 1)
+                        .take_while(|&k| {
+                            <$t as Num>::mul(ab, consts.split_cos[k]) > <$t as Num>::mul(ad, consts.split_sin[k])
+                        })
+                        .count();
+                    assert_eq!(table_entry::<$t, T>(d, b2), linear, "{d:?} {b2:?}");
+                }
+                let make: fn(u64) -> $t = $make;
+                let mut r = 0x9e37_79b9_7f4a_7c15u64;
+                for _ in 0..20_000 {
+                    let (d, b2) = (make(next(&mut r)), make(next(&mut r)));
+                    check::<10>(d, b2);
+                    check::<16>(d, b2);
+                }
+            }
+        };
+    }
+    // Normalised pairs: the larger magnitude in [1/2, 1) @M, the other anything below it.
+    table_search_counts_the_passing_splits!(table_search_fx32, i32, |x| (x as i32) >> (x % 8 + 1));
+    table_search_counts_the_passing_splits!(table_search_fx16, i16, |x| (x as i16) >> (x % 4 + 1));
+    table_search_counts_the_passing_splits!(table_search_f32, f32, |x| (x as i32 as f32)
+        / 2f32.powi(31 + (x % 8) as i32));
+
+    /// The frame test's shortcut: for normalised h and n whose normalised cross product has
+    /// exponent k >= -7, the exact comparison passes (it is skipped there).
+    macro_rules! frame_shortcut_is_a_pass {
+        ($name:ident, $t:ty) => {
+            #[test]
+            fn $name() {
+                let (m, t) = (m_frac::<$t>(), t_frac::<$t>());
+                let mut r = 0x2545_f491_4f6c_dd1du64;
+                let mut exact = 0;
+                for i in 0..50_000u32 {
+                    // Inputs normalised as `Block::new` makes them, some nearly parallel.
+                    let mut v = || (next(&mut r) as $t) >> 1;
+                    let n = Block::<$t, 3>::new([v(), v(), v()], 0).m;
+                    let mut h = Block::<$t, 3>::new([v(), v(), v()], 0).m;
+                    if i % 2 == 0 {
+                        let k = (next(&mut r) % 24) as u32 + 1;
+                        h = Block::<$t, 3>::new(
+                            core::array::from_fn(|j| {
+                                n[j].wrapping_add(((next(&mut r) as $t) >> 2) >> k.min(<$t>::BITS - 3))
+                            }),
+                            0,
+                        )
+                        .m;
+                    }
+                    let Some((c, k)) = <$t as Num>::normalise(cross(&h, &n), 2 * m) else { continue };
+                    let cc = Wide { a: <$t as Num>::requant(dot(&c, &c), t - 2 * m), e: 2 * k };
+                    let (hh, nn) = (word::<$t>(dot(&h, &h), 2 * m, m - 2), word::<$t>(dot(&n, &n), 2 * m, m - 2));
+                    let bound = Wide::product(hh, m - 2, nn, m - 2, 0).scaled(-20);
+                    if k >= -7 {
+                        assert!(wide::cmp(&cc, &bound).is_gt(), "{h:?} {n:?}");
+                    } else {
+                        exact += 1;
+                    }
+                }
+                assert!(exact > 0, "no case below the shortcut");
+            }
+        };
+    }
+    frame_shortcut_is_a_pass!(frame_shortcut_fx32, i32);
+    frame_shortcut_is_a_pass!(frame_shortcut_fx16, i16);
+}
