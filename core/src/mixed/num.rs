@@ -273,7 +273,9 @@ macro_rules! impl_fixed {
                 // then right by a constant to the mantissa's bit M - 1 (the floor).
                 const TOP: u32 = <$acc>::BITS - 1;
                 let bits = a.iter().fold(0, |acc, x| acc | (*x ^ (*x >> TOP)) as $uacc);
-                if a.iter().fold(0, |acc, x| acc | *x) == 0 {
+                // No significant bit: every value is 0 or -1 (then m = -1 below), the rare
+                // case that needs a second look.
+                if bits == 0 && a.iter().all(|x| *x == 0) {
                     return None;
                 }
                 let zeros = bits.leading_zeros(); // at least 1: the sign bit
