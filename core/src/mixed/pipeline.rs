@@ -427,9 +427,6 @@ fn j0<F: Num>(s: &FaceSample<F>, x: &[F; 3]) -> [F::Acc; 2] {
     let FaceAxes { major, s_axis, s_sign, t_axis, t_sign } = s.face.axes();
     let negate = !s.face.is_negative();
     let at = |i: usize| x.get(i).copied().unwrap_or(F::ZERO);
-    // The signs go into the factors, both products exact: `s_i x_i` as x_i times the word
-    // `s_i` @M (the shift to 2M, one multiply, no negation), `-sgn(r_m) u x_m` as x_m
-    // times `-sgn(r_m) u` (|u| <= 1: its negation fits).
     let row = |axis: usize, sign: i8, coord: F| {
         let along = signed::<F>(F::requant(F::widen(at(axis)), m), sign);
         let across = F::mul(coord, at(major));
@@ -589,8 +586,8 @@ fn eigen<F: Num, E: Effects, V: Eigenvectors>(f: &Block<F, 8>, flags: &mut Flags
 /// The table entry of a nonzero normalised pair (c - a, 2b) @M: the number of split angles
 /// g_k with `|2b| cos 2g_k > |c - a| sin 2g_k` (exact products @2M; the test holds for a
 /// prefix of the T - 1 increasing splits, so a binary search finds the count: the
-/// branch-free form whose halvings depend on T alone, unrolled, floor(log2 (T - 1)) + 1
-/// comparisons).
+/// branch-free form whose halvings depend on T alone, unrolled: ceil(log2 (T - 1))
+/// halvings and one final comparison, 5 for T = 10 and T = 16).
 #[inline(always)]
 pub fn table_entry<F: Num, const T: usize>(d: F, b2: F) -> usize {
     let consts = F::table::<T>();
