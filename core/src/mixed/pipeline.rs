@@ -584,10 +584,12 @@ fn eigen<F: Num, E: Effects, V: Eigenvectors>(f: &Block<F, 8>, flags: &mut Flags
 }
 
 /// The table entry of a nonzero normalised pair (c - a, 2b) @M: the number of split angles
-/// g_k with `|2b| cos 2g_k > |c - a| sin 2g_k` (exact products @2M; the test holds for a
-/// prefix of the T - 1 increasing splits, so a binary search finds the count: the
-/// branch-free form whose halvings depend on T alone, unrolled: ceil(log2 (T - 1))
-/// halvings and one final comparison, 5 for T = 10 and T = 16).
+/// g_k with `|2b| cos 2g_k > |c - a| sin 2g_k` (exact products @2M). The test holds for a
+/// prefix of the T - 1 increasing splits, so the count is one of T values and a binary
+/// search finds it in ceil(log2 T) comparisons (issue 10): the count lies in
+/// `[base, base + n)`, and each comparison, of split `base + n/2 - 1`, keeps it in a range
+/// of `n - n/2` values. The halvings depend on T alone, so the loop unrolls branch-free:
+/// 4 comparisons for T = 10 and T = 16.
 #[inline(always)]
 pub fn table_entry<F: Num, const T: usize>(d: F, b2: F) -> usize {
     let consts = F::table::<T>();
@@ -597,16 +599,16 @@ pub fn table_entry<F: Num, const T: usize>(d: F, b2: F) -> usize {
         let sin = consts.split_sin.get(k).copied().unwrap_or(F::ZERO);
         F::mul(ab, cos) > F::mul(ad, sin)
     };
-    // The count lies in [base, base + size]; each halving keeps it there.
-    let (mut base, mut size) = (0, T - 1);
-    while size > 1 {
-        let half = size / 2;
-        if passes(base + half) {
+    let (mut base, mut n) = (0, T);
+    while n > 1 {
+        let half = n / 2;
+        // Split base + half - 1 passes exactly when the count is at least base + half.
+        if passes(base + half - 1) {
             base += half;
         }
-        size -= half;
+        n -= half;
     }
-    (base + passes(base) as usize).min(T - 1)
+    base
 }
 
 impl<const T: usize> Eigenvectors for Table<T> {
@@ -1074,7 +1076,7 @@ mod tests {
     /// The unrolled table search counts the splits the test passes, as a linear scan does,
     /// for pairs of every sign and size (fixed and float, 10 and 16 entries).
     macro_rules! table_search_counts_the_passing_splits {
-        ($name:ident, $t:ty, $make:expr) => {
+        ($name:ident, $t:ty, $make:expr, $nudge:expr) => {
             #[test]
             fn $name() {
                 fn check<const T: usize>(d: $t, b2: $t) {
@@ -1093,15 +1095,34 @@ mod tests {
                     let (d, b2) = (make(next(&mut r)), make(next(&mut r)));
                     check::<10>(d, b2);
                     check::<16>(d, b2);
+                    check::<32>(d, b2);
+                    check::<64>(d, b2);
+                }
+                // Pairs on each split of the 10-entry table and a step either side.
+                let consts = <$t as Num>::table::<10>();
+                for k in 0..9 {
+                    let (sin, cos) = (consts.split_sin[k], consts.split_cos[k]);
+                    for step in [-1i8, 0, 1] {
+                        let nudge: fn($t, i8) -> $t = $nudge;
+                        check::<10>(sin, nudge(cos, step));
+                        check::<10>(nudge(sin, step), cos);
+                    }
                 }
             }
         };
     }
-    // Normalised pairs: the larger magnitude in [1/2, 1) @M, the other anything below it.
-    table_search_counts_the_passing_splits!(table_search_fx32, i32, |x| (x as i32) >> (x % 8 + 1));
-    table_search_counts_the_passing_splits!(table_search_fx16, i16, |x| (x as i16) >> (x % 4 + 1));
-    table_search_counts_the_passing_splits!(table_search_f32, f32, |x| (x as i32 as f32)
-        / 2f32.powi(31 + (x % 8) as i32));
+    // Normalised pairs (the larger magnitude in [1/2, 1) @M, the other anything below it);
+    // a split's constants nudged by `step` units of the last place.
+    table_search_counts_the_passing_splits!(table_search_fx32, i32, |x| (x as i32) >> (x % 8 + 1), |x, step| x
+        + i32::from(step));
+    table_search_counts_the_passing_splits!(table_search_fx16, i16, |x| (x as i16) >> (x % 4 + 1), |x, step| x
+        + i16::from(step));
+    table_search_counts_the_passing_splits!(
+        table_search_f32,
+        f32,
+        |x| (x as i32 as f32) / 2f32.powi(31 + (x % 8) as i32),
+        |x, step| f32::from_bits(x.to_bits().wrapping_add_signed(i32::from(step)))
+    );
 
     /// The frame test's shortcut: for normalised h and n whose normalised cross product has
     /// exponent k >= -7, the exact comparison passes (it is skipped there).
