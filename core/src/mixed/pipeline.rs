@@ -419,22 +419,18 @@ fn select_face<F: Num>(r: &Block<F, 3>, flags: &mut Flags) -> FaceSample<F> {
     FaceSample { face, uv: [coord(s_axis, s_sign), coord(t_axis, t_sign)], inv, inv_e: F::Exp::new(-r.e.get()) }
 }
 
-/// The two rows of J0 (eq. 6 without `1/|r_m|`) applied to `N` vectors at once, exact @2M:
-/// row u `s_i x_i - sgn(r_m) u x_m`, likewise v, where `pick(i)` gives the `N` vectors'
-/// component i. The signs go into the factors, once per row, both products exact: `s_i x_i`
-/// as x_i times the word `s_i` @M, `-sgn(r_m) u x_m` as x_m times `-sgn(r_m) u` (|u| <= 1:
-/// its negation fits).
+/// `J0 x` (eq. 6 without `1/|r_m|`) of mantissas x: row u `s_i x_i - sgn(r_m) u x_m`,
+/// likewise v, exact @2M (|.| < 2 |x|).
 #[inline(always)]
-fn j0_rows<F: Num, const N: usize>(s: &FaceSample<F>, pick: impl Fn(usize) -> [F; N]) -> [[F::Acc; N]; 2] {
+fn j0<F: Num>(s: &FaceSample<F>, x: &[F; 3]) -> [F::Acc; 2] {
     let m = m_frac::<F>();
     let FaceAxes { major, s_axis, s_sign, t_axis, t_sign } = s.face.axes();
     let negate = !s.face.is_negative();
-    let x_major = pick(major);
+    let at = |i: usize| x.get(i).copied().unwrap_or(F::ZERO);
     let row = |axis: usize, sign: i8, coord: F| {
-        let x_axis = pick(axis);
-        let s = F::int(if sign < 0 { -1 } else { 1 }, m);
-        let coord = if negate { F::narrow(F::neg(F::widen(coord))) } else { coord };
-        core::array::from_fn(|j| F::add(F::mul(s, x_axis[j]), F::mul(coord, x_major[j])))
+        let along = signed::<F>(F::requant(F::widen(at(axis)), m), sign);
+        let across = F::mul(coord, at(major));
+        F::add(along, if negate { F::neg(across) } else { across })
     };
     [row(s_axis, s_sign, s.uv[0]), row(t_axis, t_sign, s.uv[1])]
 }
@@ -442,20 +438,32 @@ fn j0_rows<F: Num, const N: usize>(s: &FaceSample<F>, pick: impl Fn(usize) -> [F
 /// `J0 x` of a block, normalised together (|.| <= 2 @2M).
 #[inline(always)]
 fn project<F: Num>(s: &FaceSample<F>, x: &Block<F, 3>) -> Block<F, 2> {
-    let [[u], [v]] = j0_rows(s, |i| [x.m.get(i).copied().unwrap_or(F::ZERO)]);
-    block([u, v], 2 * m_frac::<F>(), x.e.get())
+    block(j0(s, &x.m), 2 * m_frac::<F>(), x.e.get())
 }
 
 /// `P = J0 A` (eq. 6 without `1/|r_m|`, after the cube rotation A): column j is J0 of A's
 /// column j, exact @2M (|.| < 4 for |A| < 2, |u| <= 1), floored to words @(M-1). Formed
 /// once, it takes each derivative in world space to the face (decision 41): one product
-/// per entry, where rotating each first cost a normalisation more. Row by row: A's rows
-/// picked by the face's axes, no column gathered.
+/// per entry, where rotating each first cost a normalisation more.
 #[inline(always)]
 fn jacobian<F: Num>(s: &FaceSample<F>, a: &[[F; 3]; 3]) -> [[F; 3]; 2] {
     let m = m_frac::<F>();
-    let rows = j0_rows(s, |i| a.get(i).copied().unwrap_or([F::ZERO; 3]));
-    rows.map(|row| row.map(|x| word::<F>(x, 2 * m, m - 1)))
+    // Row by row (the same entries as J0 of each column): A's rows picked by the face's
+    // axes, no column gathered.
+    let FaceAxes { major, s_axis, s_sign, t_axis, t_sign } = s.face.axes();
+    let negate = !s.face.is_negative();
+    let a_row = |i: usize| a.get(i).copied().unwrap_or([F::ZERO; 3]);
+    let a_major = a_row(major);
+    // The signs go into the factors, once per row, both products exact: `s_i A_ij` as A_ij
+    // times the word `s_i` @M (the shift to 2M as a multiply), `-sgn(r_m) u A_mj` as A_mj
+    // times `-sgn(r_m) u` (|u| <= 1: its negation fits).
+    let row = |axis: usize, sign: i8, coord: F| {
+        let a_axis = a_row(axis);
+        let s = F::int(if sign < 0 { -1 } else { 1 }, m);
+        let coord = if negate { F::narrow(F::neg(F::widen(coord))) } else { coord };
+        each3(|j| word::<F>(F::add(F::mul(s, a_axis[j]), F::mul(coord, a_major[j])), 2 * m, m - 1))
+    };
+    [row(s_axis, s_sign, s.uv[0]), row(t_axis, t_sign, s.uv[1])]
 }
 
 /// `P x` for P from [`jacobian`]: each row an exact dot product @(2M-1) (|.| < 12),
