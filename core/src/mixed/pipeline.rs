@@ -449,7 +449,9 @@ fn project<F: Num>(s: &FaceSample<F>, x: &Block<F, 3>) -> Block<F, 2> {
 fn jacobian<F: Num>(s: &FaceSample<F>, a: &[[F; 3]; 3]) -> [[F; 3]; 2] {
     let m = m_frac::<F>();
     // Row by row (the same entries as J0 of each column): A's rows picked by the face's
-    // axes, no column gathered.
+    // axes, no column gathered. (One row builder for this and `j0`, with the signs as
+    // factors in both, gave the same bits at up to 30 more x86 instructions per fragment:
+    // `j0`'s shift and negation are cheaper than a product by the word +-1.)
     let FaceAxes { major, s_axis, s_sign, t_axis, t_sign } = s.face.axes();
     let negate = !s.face.is_negative();
     let a_row = |i: usize| a.get(i).copied().unwrap_or([F::ZERO; 3]);
