@@ -247,11 +247,13 @@ fn draw<DB: plotters::prelude::DrawingBackend>(
         (ys.iter().cloned().fold(f64::INFINITY, f64::min) * 0.5, ys.iter().cloned().fold(0.0, f64::max) * 2.0);
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(err)?;
+    // The formats whose lod misses 0.01 level (p99) on the scenes, named in the caption.
+    let mut coarse: Vec<&str> = pts.iter().filter(|r| r.accuracy.lod[1] >= 0.01).map(|r| r.format.name()).collect();
+    coarse.dedup();
+    let lod = if coarse.is_empty() { String::new() } else { format!(" except {}", coarse.join(", ")) };
+    let caption = format!("Angle error p99 on the scene corpus (lod p99 < 0.01{lod}) against cost");
     let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Angle error p99 on the scene corpus (lod p99 < 0.01 except i1f15, f32fast) against cost",
-            ("sans-serif", 18),
-        )
+        .caption(caption, ("sans-serif", 18))
         .margin(12)
         .x_label_area_size(44)
         .y_label_area_size(64)
