@@ -10,11 +10,12 @@ use footprint_sim::formats::{Format, TableMode};
 use footprint_sim::fragment::{BumpF64, FragmentF64};
 use footprint_sim::reference;
 use glam::DVec3;
+use std::f64::consts::FRAC_1_SQRT_2;
 
 /// Well-formed, and within the format's bounds of the reference (unless saturated).
 fn check_against_reference(f: &FragmentF64, format: Format, what: &str) {
     let fp = support::core(f, format);
-    assert_well_formed(&fp, &f, format, what);
+    assert_well_formed(&fp, f, format, what);
     let r = reference::footprint(f);
     let Some(b) = bounds(format) else { return };
     if Flags(fp.flags).contains(Flags::SATURATED) {
@@ -100,7 +101,7 @@ fn isotropic_and_diagonal_k(format: Format) {
             assert!((fp.k[0] - fp.k[2]).abs() <= 1e-3 * fp.k[0] && fp.k[1] < 0.0, "{:?}", fp.k);
             // b < 0 and c - a = 0: alpha = -45, r1 = (sin a, cos a) = (-0.7071, 0.7071).
             assert!(
-                (fp.major[0] + 0.70711).abs() < 2e-3 && (fp.major[1] - 0.70711).abs() < 2e-3,
+                (fp.major[0] + FRAC_1_SQRT_2).abs() < 2e-3 && (fp.major[1] - FRAC_1_SQRT_2).abs() < 2e-3,
                 "{mode:?}: {:?}",
                 fp.major
             );

@@ -223,7 +223,7 @@ fn clamps_from_both_sides(format: Format) {
     proptest!(config(32), |(theta in 0.0..6.3f64, side in prop_oneof![Just(0.98), Just(1.02)], mode in 0..5usize)| {
         // Axis ratio 16 * side with the minor axis at 2 texels: N = 16 unclamped below.
         let (c, s) = (theta.cos(), theta.sin());
-        let texel = 256.0 * 2.0 / 512.0;
+        let texel = 256.0 * (2.0 / 512.0);
         let mut f = FragmentF64::new(DVec3::new(0.0, 0.0, -256.0), DVec3::Z);
         f.dv_dx = DVec3::new(c, s, 0.0) * 32.0 * side * texel;
         f.dv_dy = DVec3::new(-s, c, 0.0) * 2.0 * texel;

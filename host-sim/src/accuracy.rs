@@ -489,7 +489,7 @@ fn function_counts(annotate: &str) -> Vec<(String, u64)> {
             None => sums.push((function.to_string(), n)),
         }
     }
-    sums.sort_by(|a, b| b.1.cmp(&a.1));
+    sums.sort_by_key(|s| std::cmp::Reverse(s.1));
     sums
 }
 

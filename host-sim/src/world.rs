@@ -77,7 +77,7 @@ pub fn build(scene: Scene, downscale: u32) -> Result<World, String> {
             focal_length: focal_length.0,
             radius: radius.0,
         },
-        ObjectSpec::Mesh { obj } => Shape::Mesh(geometry::load_obj(&scene.resolve(obj))?),
+        ObjectSpec::Mesh { obj } => Shape::Mesh(geometry::load_obj(scene.resolve(obj))?),
     };
     let bump = match &scene.material.bump {
         None => None,

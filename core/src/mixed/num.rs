@@ -450,8 +450,8 @@ macro_rules! impl_float {
             #[inline(always)]
             fn divisor(d: Self) -> Option<$raw> {
                 let $x = d;
-                let d = $get;
-                (d != 0.0).then_some(d)
+                let value: $raw = $get;
+                (value != 0.0).then_some(value)
             }
             #[inline(always)]
             fn quotient(n: $raw, d: &$raw) -> Self {

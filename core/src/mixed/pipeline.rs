@@ -808,27 +808,27 @@ fn assembly<F: Num>(
 #[allow(missing_docs)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Stage<F: Num> {
-    /// Step 1, [`frame`]: n_I's and h's mantissas.
+    /// Step 1, `frame`: n_I's and h's mantissas.
     Frame { n: [F; 3], h: [F; 3], frame: Frame<F>, flags: Flags },
-    /// Step 2, [`perturbed_normal`].
+    /// Step 2, `perturbed_normal`.
     Normal { n: [F; 3], frame: Frame<F>, b: Block<F, 2>, n_mod: Block<F, 3> },
-    /// Step 3, [`reflect`]: v's mantissas.
+    /// Step 3, `reflect`: v's mantissas.
     Reflect { v: [F; 3], n: Block<F, 3>, reflection: Reflection<F>, flags: Flags },
-    /// Step 4, [`derivative`]: dv's exponent relative to v's, dn's to n_I's.
+    /// Step 4, `derivative`: dv's exponent relative to v's, dn's to n_I's.
     Derivative { v: [F; 3], dv: Block<F, 3>, n: Block<F, 3>, dn: Block<F, 3>, nn: F, vn: F, dr: Block<F, 3> },
-    /// Step 7, [`bump_derivative`] of a frame vector w.
+    /// Step 7, `bump_derivative` of a frame vector w.
     BumpDerivative { v: [F; 3], n: Block<F, 3>, w: [F; 3], vn: F, dr: Block<F, 3> },
-    /// [`rotate`] (the centre ray).
+    /// `rotate` (the centre ray).
     Rotate { a: [[F; 3]; 3], x: Block<F, 3>, y: Block<F, 3> },
-    /// Step 5, [`select_face`].
+    /// Step 5, `select_face`.
     Face { ray: Block<F, 3>, sample: FaceSample<F>, flags: Flags },
-    /// [`project`] (without rotation).
+    /// `project` (without rotation).
     Project { face: Face, uv: [F; 2], x: Block<F, 3>, y: Block<F, 2> },
-    /// [`jacobian`] (with rotation).
+    /// `jacobian` (with rotation).
     Jacobian { face: Face, uv: [F; 2], a: [[F; 3]; 3], p: [[F; 3]; 2] },
-    /// [`transform`] (with rotation).
+    /// `transform` (with rotation).
     Transform { p: [[F; 3]; 2], x: Block<F, 3>, y: Block<F, 2> },
-    /// Steps 6-7, [`factor`]; without bump, `m_e`, `rough` and `n_len` are zero.
+    /// Steps 6-7, `factor`; without bump, `m_e`, `rough` and `n_len` are zero.
     Factor {
         inv: F,
         inv_e: F::Exp,
@@ -839,9 +839,9 @@ pub enum Stage<F: Num> {
         n_len: F,
         f: Block<F, 8>,
     },
-    /// Steps 6-9, [`eigen`].
+    /// Steps 6-9, `eigen`.
     Eigen { f: Block<F, 8>, eigen: Eigen<F>, flags: Flags },
-    /// Steps 9-10, [`assembly`]: fs and aniso as clamped.
+    /// Steps 9-10, `assembly`: fs and aniso as clamped.
     Assembly { l1sq: Real<F>, l2sq: Real<F>, major: [F; 2], fs: u32, aniso: u32, out: Assembly<F>, flags: Flags },
 }
 

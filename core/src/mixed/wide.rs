@@ -170,12 +170,6 @@ impl<F: Num> Wide<F> {
         }
     }
 
-    /// `-self`.
-    #[inline(always)]
-    pub fn neg(self) -> Self {
-        Wide { a: F::neg(self.a), e: self.e }
-    }
-
     /// Whether the value is zero.
     #[inline(always)]
     pub fn is_zero(&self) -> bool {
