@@ -509,78 +509,65 @@ fn stage_vector<F: RawWord, const T: usize>(stage: &Stage<F>) -> (&'static str, 
     let (m, p) = (m_frac::<F>(), p_frac::<F>());
     let mut v = Vector::default();
     let mut bin = None;
-    let name = match stage {
+    match stage {
         Stage::Frame { n, h, frame, flags } => {
             v.mantissas("n", true, n).mantissas("h", true, h);
             v.words("e1", false, &frame.e1, m).words("e2", false, &frame.e2, m);
             v.word("n_len", false, frame.n_len, m - 1).flags(*flags);
-            "frame"
         }
         Stage::Normal { n, frame, b, n_mod } => {
             v.mantissas("n", true, n).words("e1", true, &frame.e1, m).words("e2", true, &frame.e2, m);
             v.word("n_len", true, frame.n_len, m - 1).block("b", true, b).block("n_mod", false, n_mod);
-            "normal"
         }
         Stage::Reflect { v: view, n, reflection, flags } => {
             v.mantissas("v", true, view).block("n", true, n).block("ray", false, &reflection.ray);
             v.word("nn", false, reflection.nn, m - 2).word("vn", false, reflection.vn, m - 2).flags(*flags);
-            "reflect"
         }
         Stage::Derivative { v: view, dv, n, dn, nn, vn, dr } => {
             v.mantissas("v", true, view).block("dv", true, dv).block("n", true, n).block("dn", true, dn);
             v.word("nn", true, *nn, m - 2).word("vn", true, *vn, m - 2).block("dr", false, dr);
-            "derivative"
         }
         Stage::BumpDerivative { v: view, n, w, vn, dr } => {
             v.mantissas("v", true, view).block("n", true, n).words("w", true, w, m);
             v.word("vn", true, *vn, m - 2).block("dr", false, dr);
-            "bump_derivative"
         }
         Stage::Rotate { a, x, y } => {
             v.words("a", true, a.as_flattened(), m).block("x", true, x).block("y", false, y);
-            "rotate"
         }
         Stage::Face { ray, sample, flags } => {
             v.block("ray", true, ray).face("face", false, sample.face).words("uv", false, &sample.uv, m);
             v.word("inv", false, sample.inv, m - 1).exponent("inv_e", false, sample.inv_e.get()).flags(*flags);
-            "face"
         }
         Stage::Project { face, uv, x, y } => {
             v.face("face", true, *face).words("uv", true, uv, m).block("x", true, x).block("y", false, y);
-            "project"
         }
         Stage::Jacobian { face, uv, a, p: jac } => {
             v.face("face", true, *face).words("uv", true, uv, m).words("a", true, a.as_flattened(), m);
             v.words("p", false, jac.as_flattened(), m - 1);
-            "jacobian"
         }
         Stage::Transform { p: jac, x, y } => {
             v.words("p", true, jac.as_flattened(), m - 1).block("x", true, x).block("y", false, y);
-            "transform"
         }
         Stage::Factor { inv, inv_e, d, rho, m_e, rough, n_len, f } => {
             v.word("inv", true, *inv, m - 1).exponent("inv_e", true, inv_e.get());
             v.block("d0", true, &d[0]).block("d1", true, &d[1]).block("rho", true, rho);
             v.block("me0", true, &m_e[0]).block("me1", true, &m_e[1]).block("rough", true, rough);
             v.word("n_len", true, *n_len, m - 1).block("f", false, f);
-            "factor"
         }
         Stage::Eigen { f, eigen, flags } => {
             v.block("f", true, f).block("k", false, &eigen.k);
             v.block("l1sq", false, &eigen.lambda1_sq).block("l2sq", false, &eigen.lambda2_sq);
             v.words("major", false, &eigen.major, m).flags(*flags);
             bin = (!eigen.pair.is_zero()).then(|| table_entry::<F, T>(eigen.pair.m[0], eigen.pair.m[1]));
-            "eigen"
         }
         Stage::Assembly { l1sq, l2sq, major, fs, aniso, out, flags } => {
             v.block("l1sq", true, l1sq).block("l2sq", true, l2sq).words("major", true, major, m);
             v.count("fs", true, 5, *fs).count("ma", true, 5, *aniso).block("axes", false, &out.axes);
             v.count("probes_log2", false, 5, out.probes_log2).word("lod", false, out.lod, p);
             v.words("step", false, &out.step, p).flags(*flags);
-            "assembly"
         }
-    };
-    (name, v, bin)
+    }
+    (stage.name(), v, bin)
 }
 
 /// Every stage vector of one fragment, and its unit vector.

@@ -845,6 +845,29 @@ pub enum Stage<F: Num> {
     Assembly { l1sq: Real<F>, l2sq: Real<F>, major: [F; 2], fs: u32, aniso: u32, out: Assembly<F>, flags: Flags },
 }
 
+impl<F: Num> Stage<F> {
+    /// The stage's name, as `hdl-tests/INTERFACE.md` and `footprint vectors` name its file
+    /// (`frame`, `normal`, `reflect`, `derivative`, `bump_derivative`, `rotate`, `face`,
+    /// `project`, `jacobian`, `transform`, `factor`, `eigen`, `assembly`).
+    pub const fn name(&self) -> &'static str {
+        match self {
+            Stage::Frame { .. } => "frame",
+            Stage::Normal { .. } => "normal",
+            Stage::Reflect { .. } => "reflect",
+            Stage::Derivative { .. } => "derivative",
+            Stage::BumpDerivative { .. } => "bump_derivative",
+            Stage::Rotate { .. } => "rotate",
+            Stage::Face { .. } => "face",
+            Stage::Project { .. } => "project",
+            Stage::Jacobian { .. } => "jacobian",
+            Stage::Transform { .. } => "transform",
+            Stage::Factor { .. } => "factor",
+            Stage::Eigen { .. } => "eigen",
+            Stage::Assembly { .. } => "assembly",
+        }
+    }
+}
+
 /// Where [`trace`] tells each stage's values.
 pub trait Sink<F: Num> {
     /// Receives a stage (built only when the sink wants it).
