@@ -567,12 +567,27 @@ pub fn run(quick: bool, out: &Path) -> Result<String, String> {
     if let Some(f) = functions {
         let _ = writeln!(md, "### Per-function instructions (callgrind, fx32, table 10, all effects, 2048 fragments: per fragment, self cost)\n\n```\n{f}```\n");
     }
-    let _ = writeln!(md, "### Operations per stage (one fragment, table 10)\n\nCounted by an instrumented format; what any implementation of this representation pays (each rounding is a normalise-and-round of one value).\n\n{}", crate::ops::table());
+    let _ = writeln!(
+        md,
+        "### Operations per stage (one fragment, table 10)\n\n{OPS_NOTE}\n\n{}",
+        crate::ops::table(&EFFECT_SETS)
+    );
     crate::imaging::write_atomic(&out.join("accuracy.csv"), csv(&rows).as_bytes())?;
     crate::imaging::write_atomic(&out.join("accuracy.md"), md.as_bytes())?;
     plot(&rows, out)?;
     Ok(md)
 }
+
+/// What the operations per stage are, for the report.
+const OPS_NOTE: &str = "Counted by an instrumented float format (an f64 inside, computing what f64 computes) \
+    run through the mixed pipeline's stage functions: each multiply, add or negation, quotient, square root, \
+    log2 and normalisation (one per block formed, the values of a group scaled together: a leading-bit search \
+    and one shift per value in fixed point, the identity in floats), each stage given what was counted since \
+    the stage before it (`trace`'s sink; calls: how often the stage ran). Exponent changes, shifts, comparisons \
+    and divisor preparation are not counted. The input and output checks are the float formats' finiteness \
+    tests (a multiply and an add per value), which fixed point does not make; fixed point's stages differ from \
+    these float counts only in a few places (the frame's exact parallel test, skipped where its shortcut \
+    holds; the exact eigenvectors' rounding to nearest).";
 
 /// What the instructions per fragment are, for the report.
 fn cost_note(build: Option<&CostBuild>) -> String {

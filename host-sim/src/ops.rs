@@ -1,174 +1,301 @@
-//! The op count of the pipeline: an instrumented format (`Counted`, f64 inside) that counts
-//! every multiply, add, divide, square root, logarithm and rounding of each stage (the
-//! stages announce themselves through `Scalar::stage`). The floor any implementation pays.
+//! The op count of the pipeline: an instrumented float format (`Counted`, an f64 inside,
+//! computing exactly what `f64` computes) counts every multiply, add or negation,
+//! quotient, square root, log2 and normalisation the mixed pipeline's stage functions make,
+//! and a [`Sink`] given to [`trace`] gives each stage the operations made since the stage
+//! before it. Exponent changes, shifts, comparisons and conversions are not counted.
 
-use footprint_core::Scalar;
-use std::cell::RefCell;
+use crate::fragment::FragmentF64;
+use footprint_core::mixed::num::TableIn;
+use footprint_core::mixed::pipeline::{trace, Eigenvectors, Sink, Stage};
+use footprint_core::mixed::{Block, Fragment, Num};
+use footprint_core::table::TableConstants;
+use footprint_core::{EffectSet, Effects, Implicit};
+use std::cell::Cell;
 
-/// Operations of one stage.
+/// Operations of one stage (or of all).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Ops {
-    /// Exact products.
+    /// Products (`Num::mul`).
     pub mul: u64,
-    /// Wide additions (and negations).
+    /// Additions and negations (`Num::add`, `Num::neg`).
     pub add: u64,
-    /// Divisions.
-    pub div: u64,
+    /// Quotients (`Num::quotient`; a divisor shared by several is prepared once, uncounted).
+    pub quotient: u64,
     /// Square roots.
     pub sqrt: u64,
-    /// Logarithm fractions.
+    /// Logarithms of a mantissa (the level of detail's).
     pub log2: u64,
-    /// Roundings and shifts (normalisation).
-    pub round: u64,
+    /// Normalisations: one per group of values scaled together into a block (fixed point:
+    /// one leading-bit search and a shift per value; floats: the identity).
+    pub normalise: u64,
+}
+
+impl std::ops::AddAssign for Ops {
+    fn add_assign(&mut self, o: Ops) {
+        self.mul += o.mul;
+        self.add += o.add;
+        self.quotient += o.quotient;
+        self.sqrt += o.sqrt;
+        self.log2 += o.log2;
+        self.normalise += o.normalise;
+    }
+}
+
+impl Ops {
+    /// `self - o`, each count at least 0.
+    fn minus(self, o: Ops) -> Ops {
+        Ops {
+            mul: self.mul.saturating_sub(o.mul),
+            add: self.add.saturating_sub(o.add),
+            quotient: self.quotient.saturating_sub(o.quotient),
+            sqrt: self.sqrt.saturating_sub(o.sqrt),
+            log2: self.log2.saturating_sub(o.log2),
+            normalise: self.normalise.saturating_sub(o.normalise),
+        }
+    }
 }
 
 thread_local! {
-    static COUNTS: RefCell<(Option<&'static str>, Vec<(&'static str, Ops)>)> = const { RefCell::new((None, Vec::new())) };
+    /// The operations counted since the last [`take`].
+    static COUNTED: Cell<Ops> = const { Cell::new(Ops { mul: 0, add: 0, quotient: 0, sqrt: 0, log2: 0, normalise: 0 }) };
 }
 
-fn count(f: impl FnOnce(&mut Ops)) {
-    COUNTS.with(|c| {
-        let mut c = c.borrow_mut();
-        let stage = c.0.unwrap_or("(outside a stage)");
-        let list = &mut c.1;
-        match list.iter_mut().find(|(s, _)| *s == stage) {
-            Some((_, ops)) => f(ops),
-            None => {
-                let mut ops = Ops::default();
-                f(&mut ops);
-                list.push((stage, ops));
-            }
-        }
+/// Counts one operation.
+fn tally(f: impl FnOnce(&mut Ops)) {
+    COUNTED.with(|c| {
+        let mut ops = c.get();
+        f(&mut ops);
+        c.set(ops);
     });
 }
 
-/// An f64 that counts its operations per stage.
+/// The operations counted since the last call.
+fn take() -> Ops {
+    COUNTED.with(|c| c.replace(Ops::default()))
+}
+
+/// An f64 that counts its operations: each method is `f64`'s, plus a count.
 #[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
 pub struct Counted(pub f64);
 
-impl Scalar for Counted {
-    type Wide = f64;
-    type Exp = footprint_core::Implicit;
+/// The eigenvector table in [`Counted`]: `f64`'s constants (the same Q62 conversion,
+/// written again because a trait method cannot run in a constant; a unit test compares).
+struct CountedTable<const T: usize>;
+
+impl<const T: usize> CountedTable<T> {
+    const VALUES: TableIn<Counted, T> = {
+        const fn q62(bits: i64) -> Counted {
+            Counted(bits as f64 * (1.0 / 4_611_686_018_427_387_904.0))
+        }
+        let q = TableConstants::<T>::VALUES;
+        let zero = Counted(0.0);
+        let mut t = TableIn { sin: [zero; T], cos: [zero; T], split_sin: [zero; T], split_cos: [zero; T] };
+        let mut j = 0;
+        while j < T {
+            t.sin[j] = q62(q.sin[j]);
+            t.cos[j] = q62(q.cos[j]);
+            t.split_sin[j] = q62(q.split_sin[j]);
+            t.split_cos[j] = q62(q.split_cos[j]);
+            j += 1;
+        }
+        t
+    };
+}
+
+impl Num for Counted {
+    type Acc = f64;
+    type Exp = Implicit;
+    type Divisor = <f64 as Num>::Divisor;
     const NAME: &'static str = "counted";
-    const ZERO: Self = Counted(0.0);
-    const WIDE_ZERO: f64 = 0.0;
-    const IS_FIXED: bool = false;
-    fn from_q62(bits: i64) -> Self {
-        Counted(<f64 as Scalar>::from_q62(bits))
-    }
-    fn saturated(negative: bool) -> Self {
-        Counted(<f64 as Scalar>::saturated(negative))
-    }
-    fn is_finite(self) -> bool {
-        self.0.is_finite()
-    }
-    fn neg(self) -> (Self, bool) {
-        (Counted(-self.0), false)
-    }
-    fn mul_wide(a: Self, b: Self) -> f64 {
-        count(|o| o.mul += 1);
-        a.0 * b.0
+    const BITS: i32 = <f64 as Num>::BITS;
+    const ZERO: Self = Counted(<f64 as Num>::ZERO);
+    const ACC_ZERO: f64 = <f64 as Num>::ACC_ZERO;
+
+    fn mul(a: Self, b: Self) -> f64 {
+        tally(|o| o.mul += 1);
+        <f64 as Num>::mul(a.0, b.0)
     }
     fn widen(a: Self) -> f64 {
-        a.0
+        <f64 as Num>::widen(a.0)
     }
-    fn wide_add(a: f64, b: f64) -> (f64, bool) {
-        count(|o| o.add += 1);
-        <f64 as Scalar>::wide_add(a, b)
+    fn add(a: f64, b: f64) -> f64 {
+        tally(|o| o.add += 1);
+        <f64 as Num>::add(a, b)
     }
-    fn wide_neg(a: f64) -> f64 {
-        -a
+    fn neg(a: f64) -> f64 {
+        tally(|o| o.add += 1);
+        <f64 as Num>::neg(a)
     }
-    fn wide_shift(a: f64, k: i32) -> (f64, bool) {
-        <f64 as Scalar>::wide_shift(a, k)
+    fn abs(a: f64) -> f64 {
+        <f64 as Num>::abs(a)
     }
-    fn wide_lead(a: f64) -> Option<i32> {
-        <f64 as Scalar>::wide_lead(a)
+    fn requant(a: f64, k: i32) -> f64 {
+        <f64 as Num>::requant(a, k)
     }
-    fn round(a: f64, k: i32) -> (Self, bool) {
-        count(|o| o.round += 1);
-        let (v, s) = <f64 as Scalar>::round(a, k);
-        (Counted(v), s)
+    fn times_pow2(a: f64, k: i32) -> f64 {
+        <f64 as Num>::times_pow2(a, k)
     }
-    fn sqrt(a: f64) -> (Self, bool) {
-        count(|o| o.sqrt += 1);
-        let (v, s) = <f64 as Scalar>::sqrt(a);
-        (Counted(v), s)
+    fn shr(a: f64, k: u32) -> f64 {
+        <f64 as Num>::shr(a, k)
     }
-    fn div(a: f64, b: Self) -> Option<(Self, bool)> {
-        count(|o| o.div += 1);
-        <f64 as Scalar>::div(a, b.0).map(|(v, s)| (Counted(v), s))
+    fn narrow(a: f64) -> Self {
+        Counted(<f64 as Num>::narrow(a))
     }
-    fn log2(m: Self) -> Self {
-        count(|o| o.log2 += 1);
-        Counted(<f64 as Scalar>::log2(m.0))
+    fn normalise<const N: usize>(a: [f64; N], frac: i32) -> Option<([Self; N], i32)> {
+        tally(|o| o.normalise += 1);
+        <f64 as Num>::normalise(a, frac).map(|(m, k)| (m.map(Counted), k))
     }
-    fn stage(name: &'static str) {
-        COUNTS.with(|c| c.borrow_mut().0 = Some(name));
+    fn lead(a: f64) -> i32 {
+        <f64 as Num>::lead(a)
+    }
+    fn sqrt(a: f64) -> Self {
+        tally(|o| o.sqrt += 1);
+        Counted(<f64 as Num>::sqrt(a))
+    }
+    fn divisor(d: Self) -> Option<Self::Divisor> {
+        <f64 as Num>::divisor(d.0)
+    }
+    fn quotient(n: f64, d: &Self::Divisor) -> Self {
+        tally(|o| o.quotient += 1);
+        Counted(<f64 as Num>::quotient(n, d))
+    }
+    fn constant(bits: i64, frac: i32) -> Self {
+        Counted(<f64 as Num>::constant(bits, frac))
+    }
+    fn table<const T: usize>() -> &'static TableIn<Self, T> {
+        &CountedTable::<T>::VALUES
+    }
+    fn int(i: i32, frac: i32) -> Self {
+        Counted(<f64 as Num>::int(i, frac))
+    }
+    fn is_finite(self) -> bool {
+        <f64 as Num>::is_finite(self.0)
+    }
+    fn log2_mantissa(m: Self, bits: u32, frac: i32) -> Self {
+        tally(|o| o.log2 += 1);
+        Counted(<f64 as Num>::log2_mantissa(m.0, bits, frac))
+    }
+    fn saturated(negative: bool) -> Self {
+        Counted(<f64 as Num>::saturated(negative))
     }
 }
 
-/// The operations of each stage for `f` (in stage order), run with effect set `E`.
-pub fn count_ops<E: footprint_core::Effects, V: footprint_core::eigen::Eigenvectors>(
-    f: &crate::fragment::FragmentF64,
-) -> Vec<(&'static str, Ops)> {
-    let frag = to_counted(f);
-    COUNTS.with(|c| *c.borrow_mut() = (None, Vec::new()));
-    let _ = footprint_core::footprint::<Counted, E, V>(&frag);
-    COUNTS.with(|c| std::mem::take(&mut c.borrow_mut().1))
+/// The name of the row of the float formats' input check (every value the effect set reads
+/// times 0, summed: one multiply and one add each), made before the first stage.
+pub const INPUT_CHECK: &str = "input check";
+/// The name of the row of the float formats' output check (the same on the 12 output
+/// values), made after the last stage.
+pub const OUTPUT_CHECK: &str = "output check";
+
+/// The operations of one stage, summed over its calls.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StageOps {
+    /// The stage's name ([`Stage::name`]), or [`INPUT_CHECK`] or [`OUTPUT_CHECK`].
+    pub stage: &'static str,
+    /// How often it ran (derivatives twice, each projection to the face once per column).
+    pub calls: u32,
+    /// Its operations over all calls.
+    pub ops: Ops,
 }
 
-fn to_counted(f: &crate::fragment::FragmentF64) -> footprint_core::Fragment<Counted> {
+/// The sink that gives each stage the operations counted since the stage before it.
+#[derive(Default)]
+struct PerStage(Vec<StageOps>);
+
+impl PerStage {
+    fn add(&mut self, stage: &'static str, ops: Ops) {
+        match self.0.iter_mut().find(|s| s.stage == stage) {
+            Some(s) => {
+                s.calls += 1;
+                s.ops += ops;
+            }
+            None => self.0.push(StageOps { stage, calls: 1, ops }),
+        }
+    }
+}
+
+impl Sink<Counted> for PerStage {
+    fn put(&mut self, stage: impl FnOnce() -> Stage<Counted>) {
+        let ops = take();
+        self.add(stage().name(), ops);
+    }
+}
+
+/// A block's values as [`Counted`].
+fn counted_block<const N: usize>(b: Block<f64, N>) -> Block<Counted, N> {
+    Block { m: b.m.map(Counted), e: b.e }
+}
+
+/// `f` as the f64 pipeline sees it, in [`Counted`].
+fn counted_fragment(f: &FragmentF64) -> Fragment<Counted> {
     let (g, _) = crate::convert::fragment::<f64>(f);
-    let b3 = |b: footprint_core::mixed::Block<f64, 3>| footprint_core::math::Block::from_parts(b.m.map(Counted), 0);
-    footprint_core::Fragment {
-        v: b3(g.v),
-        dv_dx: b3(g.dv_dx),
-        dv_dy: b3(g.dv_dy),
-        n: b3(g.n),
-        dn_dx: b3(g.dn_dx),
-        dn_dy: b3(g.dn_dy),
-        h: b3(g.h),
-        b: footprint_core::math::Block::from_parts(g.b.m.map(Counted), 0),
-        rough: b3(g.rough),
+    Fragment {
+        v: counted_block(g.v),
+        dv_dx: counted_block(g.dv_dx),
+        dv_dy: counted_block(g.dv_dy),
+        n: counted_block(g.n),
+        dn_dx: counted_block(g.dn_dx),
+        dn_dy: counted_block(g.dn_dy),
+        h: counted_block(g.h),
+        b: counted_block(g.b),
+        rough: counted_block(g.rough),
         rotation: g.rotation.map(|r| r.map(Counted)),
         face_size_log2: g.face_size_log2,
         max_aniso_log2: g.max_aniso_log2,
-        pixel_radius: footprint_core::math::Block::from_parts(g.pixel_radius.m.map(Counted), 0),
+        pixel_radius: counted_block(g.pixel_radius),
     }
 }
 
-/// The Markdown table of op counts per stage for each effect set of the study (table 10).
-pub fn table() -> String {
-    use crate::accuracy::EFFECT_SETS;
+/// The operations of each stage for `f` run with effect set `E` and eigenvector mode `V`,
+/// in stage order: the input check first, then each stage `trace` told (its operations
+/// those made since the stage before, the input check's taken from the first), the output
+/// check last. The input check is counted alone on `f` with n = 0, which the pipeline
+/// answers as degenerate right after it.
+pub fn count_ops<E: Effects, V: Eigenvectors>(f: &FragmentF64) -> Vec<StageOps> {
+    let frag = counted_fragment(f);
+    let mut none = PerStage::default();
+    take();
+    trace::<Counted, E, V, _>(&Fragment { n: Block { m: [Counted::ZERO; 3], e: Implicit }, ..frag }, &mut none);
+    let input = take();
+    let mut stages = PerStage::default();
+    trace::<Counted, E, V, _>(&frag, &mut stages);
+    let output = take();
+    let mut rows = vec![StageOps { stage: INPUT_CHECK, calls: 1, ops: input }];
+    rows.extend(stages.0);
+    if let Some(first) = rows.get_mut(1) {
+        first.ops = first.ops.minus(input);
+    }
+    rows.push(StageOps { stage: OUTPUT_CHECK, calls: 1, ops: output });
+    rows
+}
+
+/// The Markdown table of op counts per stage for each of `effect_sets` (name and set), on
+/// one random fragment, table 10.
+pub fn table(effect_sets: &[(&str, EffectSet)]) -> String {
     use footprint_core::{with_effects, Table};
-    let f = crate::corpus::random_fragments(3, 1, footprint_core::EffectSet::FULL)[0];
-    let mut s = String::from("| effects | stage | multiplies | adds | divides | square roots | log2 | roundings |\n|---|---|---|---|---|---|---|---|\n");
-    for (name, set) in EFFECT_SETS {
+    let f = crate::corpus::random_fragments(3, 1, EffectSet::FULL)[0];
+    let mut s = String::from(
+        "| effects | stage | calls | multiplies | adds | quotients | square roots | log2 | normalisations |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
+    );
+    for (name, set) in effect_sets {
         let mut g = f;
         if !set.curvature {
             g.dn_dx = glam::DVec3::ZERO;
             g.dn_dy = glam::DVec3::ZERO;
         }
-        let stages = with_effects!(set, E => count_ops::<E, Table<10>>(&g));
+        let stages = with_effects!(*set, E => count_ops::<E, Table<10>>(&g));
         let mut total = Ops::default();
-        for (stage, o) in &stages {
+        for StageOps { stage, calls, ops: o } in &stages {
             s.push_str(&format!(
-                "| {name} | {stage} | {} | {} | {} | {} | {} | {} |\n",
-                o.mul, o.add, o.div, o.sqrt, o.log2, o.round
+                "| {name} | {stage} | {calls} | {} | {} | {} | {} | {} | {} |\n",
+                o.mul, o.add, o.quotient, o.sqrt, o.log2, o.normalise
             ));
-            total = Ops {
-                mul: total.mul + o.mul,
-                add: total.add + o.add,
-                div: total.div + o.div,
-                sqrt: total.sqrt + o.sqrt,
-                log2: total.log2 + o.log2,
-                round: total.round + o.round,
-            };
+            total += *o;
         }
         s.push_str(&format!(
-            "| {name} | **total** | **{}** | **{}** | **{}** | **{}** | **{}** | **{}** |\n",
-            total.mul, total.add, total.div, total.sqrt, total.log2, total.round
+            "| {name} | **total** | | **{}** | **{}** | **{}** | **{}** | **{}** | **{}** |\n",
+            total.mul, total.add, total.quotient, total.sqrt, total.log2, total.normalise
         ));
     }
     s
@@ -177,19 +304,104 @@ pub fn table() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use footprint_core::{Aperture, Full, Table};
+    use crate::corpus::random_fragments;
+    use footprint_core::mixed::footprint;
+    use footprint_core::{Aperture, Exact, Full, Table};
 
-    /// Step 3 counted by hand: n.n and v.n (3 products, 3 adds each), three components of
-    /// two products each (2 adds each), the two dots and three components rounded once.
+    fn stage(rows: &[StageOps], name: &str) -> Option<StageOps> {
+        rows.iter().find(|s| s.stage == name).copied()
+    }
+
+    fn total(rows: &[StageOps]) -> Ops {
+        let mut t = Ops::default();
+        rows.iter().for_each(|s| t += s.ops);
+        t
+    }
+
+    fn ops(mul: u64, add: u64, normalise: u64) -> Ops {
+        Ops { mul, add, normalise, ..Ops::default() }
+    }
+
+    /// Counts read off the stage functions (mixed/pipeline.rs), per call: `rotate` is three
+    /// dot products of three (a product and an add each) normalised together; `reflect` is
+    /// n.n and v.n (3 + 3 each), then per component `prod - prod` (2 products, an add and a
+    /// negation), one normalisation; an aperture `derivative` is n.dv (3 + 3) and per
+    /// component the same `prod - prod`, one normalisation. The float input check is one
+    /// multiply-add per value read: v, dv/dx, dv/dy, n and rho (13), with curvature dn/dx
+    /// and dn/dy (6), bump h, b and rough (8), rotation A (9); the output check one per
+    /// output value (uv, K, axes, step, r1, lod: 12).
     #[test]
-    fn reflection_stage_matches_a_hand_count() {
-        let f = crate::corpus::random_fragments(1, 1, footprint_core::EffectSet::FULL)[0];
-        let stages = count_ops::<Aperture, Table<10>>(&f);
-        let (_, refl) = stages.iter().find(|(s, _)| *s == "3 reflection").expect("stage 3");
-        assert_eq!(*refl, Ops { mul: 12, add: 12, div: 0, sqrt: 0, log2: 0, round: 5 });
-        assert!(!stages.iter().any(|(s, _)| *s == "1 local frame"), "aperture runs no frame stage");
-        let full = count_ops::<Full, Table<10>>(&f);
-        assert!(full.iter().any(|(s, _)| *s == "1 local frame") && full.iter().any(|(s, _)| *s == "rotation"));
-        assert!(!full.iter().any(|(s, _)| *s == "(outside a stage)"), "{full:?}");
+    fn stages_match_a_count_by_hand() {
+        for f in random_fragments(11, 20, EffectSet::FULL) {
+            let full = count_ops::<Full, Table<10>>(&f);
+            let rotate = stage(&full, "rotate").expect("rotate");
+            assert_eq!((rotate.calls, rotate.ops), (1, ops(9, 9, 1)));
+            // With bump, reflect is not the first stage: nothing of the input check in it.
+            assert_eq!(stage(&full, "reflect").map(|s| s.ops), Some(ops(12, 12, 1)));
+            assert_eq!(stage(&full, INPUT_CHECK).map(|s| s.ops), Some(ops(36, 36, 0)));
+            assert_eq!(stage(&full, OUTPUT_CHECK).map(|s| s.ops), Some(ops(12, 12, 0)));
+            let aperture = count_ops::<Aperture, Table<10>>(&f);
+            // Without bump reflect is the first stage: the input check was taken out of it.
+            assert_eq!(stage(&aperture, "reflect").map(|s| s.ops), Some(ops(12, 12, 1)));
+            assert_eq!(stage(&aperture, INPUT_CHECK).map(|s| s.ops), Some(ops(13, 13, 0)));
+            let derivative = stage(&aperture, "derivative").expect("derivative");
+            assert_eq!((derivative.calls, derivative.ops), (2, ops(18, 18, 2)));
+        }
+    }
+
+    /// Aperture alone runs no frame, normal, bump, rotation or Jacobian stage and counts
+    /// nothing there; every effect set's stages are those of its effects, and each effect
+    /// added costs operations.
+    #[test]
+    fn effect_sets_count_their_stages_only() {
+        let bump_stages = ["frame", "normal", "bump_derivative", "rotate", "jacobian", "transform"];
+        for f in random_fragments(12, 20, EffectSet::FULL) {
+            let aperture = count_ops::<Aperture, Table<10>>(&f);
+            let names: Vec<_> = aperture.iter().map(|s| s.stage).collect();
+            assert_eq!(
+                names,
+                [INPUT_CHECK, "reflect", "derivative", "face", "project", "factor", "eigen", "assembly", OUTPUT_CHECK]
+            );
+            assert!(bump_stages.iter().all(|s| stage(&aperture, s).is_none()), "{names:?}");
+            assert_eq!(stage(&aperture, "project").map(|s| s.calls), Some(2));
+            let full = count_ops::<Full, Table<10>>(&f);
+            assert!(bump_stages.iter().all(|s| stage(&full, s).is_some()), "{full:?}");
+            assert_eq!(stage(&full, "project"), None, "with rotation, P takes the derivatives to the face");
+            assert_eq!(stage(&full, "transform").map(|s| s.calls), Some(4));
+            let (a, t) = (total(&aperture), total(&full));
+            assert!(t.mul > a.mul && t.add > a.add && t.normalise > a.normalise, "{a:?} {t:?}");
+            assert!(t.quotient > a.quotient && t.sqrt > a.sqrt, "the frame divides and takes roots: {a:?} {t:?}");
+        }
+    }
+
+    /// Counted computes what f64 computes (every method delegates): the same footprint, and
+    /// the same table constants.
+    #[test]
+    fn counted_is_f64() {
+        for f in random_fragments(13, 50, EffectSet::FULL) {
+            let g = crate::convert::fragment::<f64>(&f).0;
+            let c = footprint::<Counted, Full, Table<10>>(&counted_fragment(&f));
+            let d = footprint::<f64, Full, Table<10>>(&g);
+            let plain = |x: [Counted; 2]| x.map(|v| v.0);
+            assert_eq!(
+                (c.face, plain(c.uv), plain(c.major), c.lod.0, plain(c.step)),
+                (d.face, d.uv, d.major, d.lod, d.step)
+            );
+            assert_eq!((c.k.m.map(|v| v.0), plain(c.axes.m), c.probes, c.flags), (d.k.m, d.axes.m, d.probes, d.flags));
+            let e = footprint::<Counted, Full, Exact>(&counted_fragment(&f));
+            assert_eq!(plain(e.major), footprint::<f64, Full, Exact>(&g).major);
+        }
+        fn same<const T: usize>() {
+            let (c, d) = (Counted::table::<T>(), <f64 as Num>::table::<T>());
+            for (x, y) in
+                [(&c.sin, &d.sin), (&c.cos, &d.cos), (&c.split_sin, &d.split_sin), (&c.split_cos, &d.split_cos)]
+            {
+                assert!(x.iter().zip(y).all(|(x, y)| x.0.to_bits() == y.to_bits()), "T = {T}");
+            }
+        }
+        same::<10>();
+        same::<16>();
+        same::<32>();
+        same::<64>();
     }
 }
