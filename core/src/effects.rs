@@ -53,3 +53,46 @@ impl EffectSet {
             .map(|(_, n)| n)
     }
 }
+
+/// Runs `$body` with `$E` bound to the compile-time effect set matching the run-time
+/// [`EffectSet`] `$set` (the host's dispatch: the matching pipeline, no runtime skipping).
+#[macro_export]
+macro_rules! with_effects {
+    ($set:expr, $E:ident => $body:expr) => {{
+        let set: $crate::effects::EffectSet = $set;
+        match (set.curvature, set.bump, set.rotation) {
+            (false, false, false) => {
+                type $E = $crate::effects::With<false, false, false>;
+                $body
+            }
+            (true, false, false) => {
+                type $E = $crate::effects::With<true, false, false>;
+                $body
+            }
+            (false, true, false) => {
+                type $E = $crate::effects::With<false, true, false>;
+                $body
+            }
+            (true, true, false) => {
+                type $E = $crate::effects::With<true, true, false>;
+                $body
+            }
+            (false, false, true) => {
+                type $E = $crate::effects::With<false, false, true>;
+                $body
+            }
+            (true, false, true) => {
+                type $E = $crate::effects::With<true, false, true>;
+                $body
+            }
+            (false, true, true) => {
+                type $E = $crate::effects::With<false, true, true>;
+                $body
+            }
+            (true, true, true) => {
+                type $E = $crate::effects::With<true, true, true>;
+                $body
+            }
+        }
+    }};
+}

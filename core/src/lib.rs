@@ -3,40 +3,33 @@
 //! and curvature and its bump roughness to the footprint matrix K, its eigen-decomposition
 //! and the parameters of footprint assembly.
 //!
-//! `#![no_std]`, no allocation, no panics, no unsafe. Generic over a small [`Scalar`]
-//! trait implemented for `f32`, `f64`, [`F32Fast`] and every `fixed` `FixedI16/32/64`
-//! format with an integer bit; fixed point is bit-exact by definition (see [`math`]).
-//! Each stage of method.md section 2 is its own function; [`pipeline::footprint`] runs
-//! them all for a compile-time effect set ([`effects`]) and eigenvector mode ([`eigen`]).
-//! [`intmath`] divides and takes square roots of integers by multiplication only, exactly.
+//! `#![no_std]`, no allocation, no panics, no unsafe. The pipeline is [`mixed`] (decisions
+//! 39-43), generic over one small trait, [`Num`]: native words `i64`, `i32` and `i16` (the
+//! fixed formats fx64, fx32 and fx16, bit-exact by definition, products and sums in the
+//! next native width, a block exponent only where ranges need one) and `f64`, `f32` and
+//! [`F32Fast`] (plain float arithmetic through the same stage functions). Each stage of
+//! method.md section 2 is its own function; [`footprint`] runs them all for a compile-time
+//! effect set ([`effects`]) and eigenvector mode ([`eigen`]), and [`trace`] also tells a
+//! [`Sink`](mixed::pipeline::Sink) each stage's inputs and outputs. [`face`] holds the cube
+//! faces, [`flags`] the status flags, [`table`] the eigenvector table's constants, and
+//! [`intmath`] divides and takes square roots of integers by multiplication only, exactly
+//! (for 32-bit targets, whose 64-bit divide is a software routine).
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs, rust_2018_idioms, unused_qualifications)]
 
-pub mod assembly;
-pub mod covariance;
-pub mod cube;
 pub mod effects;
 pub mod eigen;
 pub mod face;
 pub mod flags;
-pub mod frame;
 pub mod intmath;
-pub mod math;
 pub mod mixed;
-pub mod normal;
-pub mod pipeline;
-pub mod reflect;
-pub mod scalar;
 pub mod table;
 
 pub use effects::{Aperture, Curved, EffectSet, Effects, Full, With};
-pub use eigen::{DefaultTable, Exact, Table};
+pub use eigen::{Exact, Table};
 pub use face::Face;
 pub use flags::Flags;
-pub use pipeline::{footprint, trace, Footprint, Fragment};
-pub use scalar::{Exponent, F32Fast, Implicit, Scalar};
-
-/// The fixed format the RTL implements first: 16 integer and 16 fraction bits (block
-/// mantissas in [1/2, 1) fit a 17-bit signed multiplier).
-pub type DefaultFixed = fixed::types::I16F16;
+pub use mixed::num::{Exponent, F32Fast, Implicit};
+pub use mixed::pipeline::trace;
+pub use mixed::{footprint, Footprint, Fragment, Num};

@@ -5,7 +5,8 @@
 //! the number of k in 0..T-1 with `|2b| cos(2 g_k) > |c - a| sin(2 g_k)`, where
 //! `g_k = (k + 1/2) * 45 / (T - 1)` degrees. All constants are Q62 integers (sine and
 //! cosine by Taylor series in `i128`, error below 2^-60) and are rounded to nearest into
-//! each format by [`crate::Scalar::from_q62`].
+//! each format at compile time ([`crate::mixed::Num::table`], each constant as
+//! [`crate::mixed::Num::constant`] gives it).
 
 /// round(pi * 2^62).
 const PI_Q62: i128 = 14_488_038_916_154_245_685;

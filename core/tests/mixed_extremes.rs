@@ -3,7 +3,7 @@
 //! come out flagged or finite.
 
 use footprint_core::mixed::{self, Block, Num};
-use footprint_core::{Aperture, F32Fast, Table, With};
+use footprint_core::{Aperture, Exact, F32Fast, Full, Table, With};
 
 /// A fragment with the view ray `v` seen through unit derivatives, normal (0, 0, 1), rho 1
 /// at the given exponents; every other field zero.
@@ -62,4 +62,43 @@ fn doubled_normal_exponents_saturate() {
     run(1i16 << 13);
     run(1i32 << 29);
     run(1i64 << 61);
+}
+
+/// Block exponents at the ends of i32 in every input and every sign combination, through
+/// every stage of the full pipeline in both eigenvector modes: no overflow panic (overflow
+/// checks are on in tests) and a probe count of 2^probes_log2 (a planted `t.exp - exp` in
+/// an alignment was found this way, by fuzzing, in the pipeline the mixed one replaced).
+#[test]
+fn extreme_exponents_do_not_overflow() {
+    fn run<F: Num>(m: F, neg: F) {
+        let ends = [i32::MIN, i32::MIN + 1, -1, 0, 1, i32::MAX - 1, i32::MAX];
+        for (i, &e) in ends.iter().enumerate() {
+            for f in [i32::MIN, 0, i32::MAX] {
+                let v3 = |x: i32| Block::new([m, neg, m], x);
+                let frag = mixed::Fragment {
+                    v: v3(e),
+                    dv_dx: v3(f),
+                    dv_dy: v3(e.wrapping_add(i as i32)),
+                    n: v3(f),
+                    dn_dx: v3(e),
+                    dn_dy: v3(f),
+                    h: v3(e),
+                    b: Block::new([m, neg], f),
+                    rough: v3(e),
+                    rotation: [[m, neg, m], [neg, m, m], [m, m, neg]],
+                    face_size_log2: u32::MAX,
+                    max_aniso_log2: u32::MAX,
+                    pixel_radius: Block::new([m], f),
+                };
+                let fp = mixed::footprint::<F, Full, Table<10>>(&frag);
+                assert!(fp.probes >= 1 && fp.probes == 1 << fp.probes_log2, "{e} {f}: {fp:?}");
+                let fp = mixed::footprint::<F, Full, Exact>(&frag);
+                assert!(fp.probes >= 1 && fp.probes == 1 << fp.probes_log2, "{e} {f}: {fp:?}");
+            }
+        }
+    }
+    // 1/4 and -3/8 at the mantissa point.
+    run(1i16 << 12, -(3i16 << 11));
+    run(1i32 << 28, -(3i32 << 27));
+    run(1i64 << 60, -(3i64 << 59));
 }

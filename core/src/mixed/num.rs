@@ -5,10 +5,71 @@
 //! shift below is a constant once inlined. Floats: every representation change is the
 //! identity and every operation the plain float operation.
 
-use crate::scalar::{Exponent, F32Fast, Implicit};
 use crate::table::TableConstants;
 use core::fmt::Debug;
 use core::marker::PhantomData;
+
+/// A block's power-of-two exponent, as a format keeps it: fixed point carries an `i32`,
+/// floats carry none ([`Implicit`]), since each float value holds its own.
+pub trait Exponent: Copy + PartialEq + Debug + Send + Sync + 'static {
+    /// Whether blocks carry an exponent (false: mantissas are the values themselves).
+    const CARRIED: bool;
+    /// Exponent 0.
+    const ZERO: Self;
+    /// The exponent `k` (ignored when not carried).
+    fn new(k: i32) -> Self;
+    /// Its value (0 when not carried).
+    fn get(self) -> i32;
+    /// `self + k`, saturating (nothing when not carried).
+    #[inline(always)]
+    fn plus(self, k: i32) -> Self {
+        Self::new(self.get().saturating_add(k))
+    }
+    /// `self + other`, saturating.
+    #[inline(always)]
+    fn add(self, other: Self) -> Self {
+        self.plus(other.get())
+    }
+}
+
+impl Exponent for i32 {
+    const CARRIED: bool = true;
+    const ZERO: Self = 0;
+    #[inline(always)]
+    fn new(k: i32) -> Self {
+        k
+    }
+    #[inline(always)]
+    fn get(self) -> i32 {
+        self
+    }
+}
+
+/// The exponent of a format whose values carry their own (floats): nothing is stored.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Implicit;
+
+impl Exponent for Implicit {
+    const CARRIED: bool = false;
+    const ZERO: Self = Implicit;
+    #[inline(always)]
+    fn new(_: i32) -> Self {
+        Implicit
+    }
+    #[inline(always)]
+    fn get(self) -> i32 {
+        0
+    }
+    #[inline(always)]
+    fn plus(self, _: i32) -> Self {
+        Implicit
+    }
+}
+
+/// An `f32` that computes square roots, reciprocals and `log2` with micromath's fast
+/// approximations (for MCUs; not bit-exact, sqrt within about 6 %, 1/x within 12.5 %).
+#[derive(Clone, Copy, Debug, PartialEq, PartialOrd, Default)]
+pub struct F32Fast(pub f32);
 
 /// A number format of the mixed pipeline.
 pub trait Num: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static {

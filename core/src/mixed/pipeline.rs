@@ -3,13 +3,12 @@
 //! Points are written `@p`: a word @p holds `raw 2^-p`; `M` is the mantissa point, `T` the
 //! wide point ([`super::wide`]). Every static site's range is stated where it is formed.
 
-use super::num::Num;
+use super::num::{Exponent, Num};
 use super::wide::{self, m_frac, t_frac, Block, Real, Wide};
 use crate::effects::Effects;
 use crate::eigen::{Exact, Table};
 use crate::face::{Face, FaceAxes};
 use crate::flags::Flags;
-use crate::scalar::Exponent;
 use core::cmp::Ordering;
 
 /// The point of the plain outputs lod and step: `|x| < 32` (5 integer bits and a sign).
@@ -1099,7 +1098,9 @@ mod tests {
     }
 
     /// The unrolled table search counts the splits the test passes, as a linear scan does,
-    /// for pairs of every sign and size (fixed and float, 10 and 16 entries).
+    /// for pairs of every sign and size (fixed and float; the tables of 10, 16, 32 and 64
+    /// entries, the smallest, 2 and 3, and an odd 33), and for pairs on and beside each
+    /// split of the 10-entry table.
     macro_rules! table_search_counts_the_passing_splits {
         ($name:ident, $t:ty, $make:expr, $nudge:expr) => {
             #[test]
@@ -1118,9 +1119,12 @@ mod tests {
                 let mut r = 0x9e37_79b9_7f4a_7c15u64;
                 for _ in 0..20_000 {
                     let (d, b2) = (make(next(&mut r)), make(next(&mut r)));
+                    check::<2>(d, b2);
+                    check::<3>(d, b2);
                     check::<10>(d, b2);
                     check::<16>(d, b2);
                     check::<32>(d, b2);
+                    check::<33>(d, b2);
                     check::<64>(d, b2);
                 }
                 // Pairs on each split of the 10-entry table and a step either side.
@@ -1148,6 +1152,47 @@ mod tests {
         |x| (x as i32 as f32) / 2f32.powi(31 + (x % 8) as i32),
         |x, step| f32::from_bits(x.to_bits().wrapping_add_signed(i32::from(step)))
     );
+
+    /// N from the leading bits and one comparison is the smallest k of the doubling loop
+    /// (`2^k max(L2, 1) >= max(L1, 1)` for k <= max_aniso_log2, else max_aniso_log2 with
+    /// `aniso_clamped`), on a grid of axes from 2^-6 to 2^20 texels with mantissas across
+    /// [1/2, 1), in every fixed format and f32 and f64.
+    macro_rules! probe_count_is_the_doubling_loop {
+        ($name:ident, $t:ty) => {
+            #[test]
+            fn $name() {
+                type F = $t;
+                let one = Real::<F>::one();
+                let at_least_one = |l: Real<F>| if wide::cmp_reals(&l, &one) == Ordering::Less { one } else { l };
+                // m / 256 times 2^e (an exponent change in fixed point, exact in floats).
+                let real = |m: i64, e: i32| Block::<F, 1>::new([F::constant(m << 54, m_frac::<F>())], 0).scaled(e);
+                let major = [<F as Num>::ZERO, F::int(1, m_frac::<F>())];
+                for (m1, m2) in [(128, 128), (128, 255), (255, 128), (200, 129), (129, 200), (255, 255)] {
+                    for e1 in -6..20 {
+                        for e2 in -6..=e1 {
+                            for aniso in [0, 1, 4, 16] {
+                                let axes = [real(m1, e1), real(m2, e2)];
+                                let mut flags = Flags::NONE;
+                                // Face size 2: L = lambda 2^(fs - 1) is lambda itself.
+                                let (k, _, _) = assemble(&axes, &major, 1, aniso, &mut flags);
+                                let (c1, c2) = (at_least_one(axes[0]), at_least_one(axes[1]));
+                                let looped =
+                                    (0..=aniso).find(|&j| wide::cmp_reals(&c2.scaled(j as i32), &c1) != Ordering::Less);
+                                assert_eq!(k, looped.unwrap_or(aniso), "{m1}@{e1} {m2}@{e2} aniso {aniso}");
+                                let clamped = flags.contains(Flags::ANISO_CLAMPED);
+                                assert_eq!(clamped, looped.is_none(), "{m1}@{e1} {m2}@{e2} aniso {aniso}");
+                            }
+                        }
+                    }
+                }
+            }
+        };
+    }
+    probe_count_is_the_doubling_loop!(probe_count_fx64, i64);
+    probe_count_is_the_doubling_loop!(probe_count_fx32, i32);
+    probe_count_is_the_doubling_loop!(probe_count_fx16, i16);
+    probe_count_is_the_doubling_loop!(probe_count_f64, f64);
+    probe_count_is_the_doubling_loop!(probe_count_f32, f32);
 
     /// The frame test's shortcut: for normalised h and n whose normalised cross product has
     /// exponent k >= -7, the exact comparison passes (it is skipped there).

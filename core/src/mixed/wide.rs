@@ -6,11 +6,10 @@
 //! a product of two values whose points add up to at least `T` is floored to `T` once, so
 //! sums of products of total weight under 64 are exact in the accumulator (decision 39).
 //! Terms are aligned to the largest exponent among the nonzero ones by a floor shift, then
-//! added. Floats carry no exponent ([`crate::scalar::Implicit`]): every block is its plain
+//! added. Floats carry no exponent ([`super::num::Implicit`]): every block is its plain
 //! values, every term a plain float, normalising is the identity.
 
-use super::num::{mantissa_frac, Num};
-use crate::scalar::Exponent;
+use super::num::{mantissa_frac, Exponent, Num};
 use core::cmp::Ordering;
 
 /// The mantissa point of `F`.
