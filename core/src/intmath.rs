@@ -3,7 +3,7 @@
 //!
 //! - [`Reciprocal`]: `trunc(a / d)` for `a: i64`, `d: i32`, saturated to `i32`. The divisor's
 //!   reciprocal is computed once ([`Reciprocal::new`]) and applied to any number of
-//!   numerators ([`Reciprocal::quotient`]); [`quotient`] does both.
+//!   numerators ([`Reciprocal::quotient`]).
 //! - [`sqrt_floor`]: `floor(sqrt(a))` for every `a: u64`.
 //!
 //! Both are exact for every input (no approximation is visible): a seed from a small table
@@ -11,8 +11,8 @@
 //! and a bounded number of +-1 fix-ups. No division, no float, no loop, no panic.
 //!
 //! Instructions per call on the M4F / RV32IMAC (`firmware/intmath-costs`, rustc 1.95):
-//! `i64 /` 350 / 428; [`Reciprocal::new`] 55 / 84, [`Reciprocal::quotient`] 65 / 73,
-//! [`quotient`] 103 / 126; `u64::isqrt` 165 / 204, [`sqrt_floor`] 81 / 123.
+//! `i64 /` 350 / 428; [`Reciprocal::new`] 55 / 84, [`Reciprocal::quotient`] 65 / 73;
+//! `u64::isqrt` 165 / 204, [`sqrt_floor`] 81 / 123.
 
 /// `round(2^25 / (2j + 1))` for `j` in `[256, 512)`: 1/X in Q15 at the midpoint of the
 /// interval `X in [j/512, (j+1)/512)` that the top 9 bits of a normalised divisor select.
@@ -222,16 +222,6 @@ impl Reciprocal {
         } else {
             (i32::MAX, true)
         }
-    }
-}
-
-/// `trunc(numerator / divisor)`, exact, saturated to `i32` (`Some((q, saturated))`); `None`
-/// if `divisor == 0`. Several numerators over one divisor: build one [`Reciprocal`].
-#[inline]
-pub const fn quotient(numerator: i64, divisor: i32) -> Option<(i32, bool)> {
-    match Reciprocal::new(divisor) {
-        Some(reciprocal) => Some(reciprocal.quotient(numerator)),
-        None => None,
     }
 }
 

@@ -4,7 +4,7 @@
 //! `cargo test --release -p footprint-core --test intmath -- --ignored` also checks the
 //! reciprocal of every one of the 2^31 normalised divisors (about 10 s).
 
-use footprint_core::intmath::{normalised_inverse, quotient, sqrt_floor, Reciprocal};
+use footprint_core::intmath::{normalised_inverse, sqrt_floor, Reciprocal};
 use proptest::prelude::*;
 
 /// `trunc(a / d)` saturated to `i32`, by the plain 64-bit division.
@@ -12,6 +12,11 @@ fn reference_quotient(a: i64, d: i32) -> (i32, bool) {
     let q = (a as i128 / d as i128).clamp(i32::MIN as i128, i32::MAX as i128);
     let exact = a as i128 / d as i128;
     (q as i32, q != exact)
+}
+
+/// `trunc(a / d)` by a [`Reciprocal`] of `d` made for it; `None` if `d == 0`.
+fn quotient(a: i64, d: i32) -> Option<(i32, bool)> {
+    Reciprocal::new(d).map(|r| r.quotient(a))
 }
 
 /// A small deterministic generator (splitmix64), for sweeps that proptest would shrink.

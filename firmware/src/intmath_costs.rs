@@ -9,7 +9,7 @@
 
 use crate::{count, emit, overhead, sort, Counter, N};
 use core::hint::black_box;
-use footprint_core::intmath::{quotient, sqrt_floor, Reciprocal};
+use footprint_core::intmath::{sqrt_floor, Reciprocal};
 
 /// splitmix64.
 fn next(state: &mut u64) -> u64 {
@@ -21,8 +21,7 @@ fn next(state: &mut u64) -> u64 {
 }
 
 /// The measured operations, in the order printed.
-pub const OPERATIONS: [&str; 6] =
-    ["i64-div", "reciprocal-new", "reciprocal-quotient", "quotient", "u64-isqrt", "sqrt-floor"];
+pub const OPERATIONS: [&str; 5] = ["i64-div", "reciprocal-new", "reciprocal-quotient", "u64-isqrt", "sqrt-floor"];
 
 /// The inputs: numerator, divisor, radicand.
 pub fn inputs() -> [(i64, i32, u64); N] {
@@ -54,11 +53,11 @@ pub fn run<C: Counter>(c: &mut C, target: &str, out: &mut dyn FnMut(&str)) -> bo
     let mut mismatches = 0u32;
     for (a, d, s) in all {
         let want = (a / d as i64).clamp(i32::MIN as i64, i32::MAX as i64) as i32;
-        mismatches += (quotient(a, d).map(|(q, _)| q) != Some(want)) as u32;
+        mismatches += (Reciprocal::new(d).map(|r| r.quotient(a).0) != Some(want)) as u32;
         mismatches += (sqrt_floor(s) as u64 != s.isqrt()) as u32;
     }
     let reciprocals = all.map(|(_, d, _)| Reciprocal::new(d));
-    let rows: [(&str, Option<[u32; 3]>); 6] = [
+    let rows: [(&str, Option<[u32; 3]>); 5] = [
         (
             OPERATIONS[0],
             measure(c, empty, |c, i| {
@@ -90,20 +89,12 @@ pub fn run<C: Counter>(c: &mut C, target: &str, out: &mut dyn FnMut(&str)) -> bo
             OPERATIONS[3],
             measure(c, empty, |c, i| {
                 count(c, || {
-                    black_box(quotient(black_box(all[i].0), black_box(all[i].1)));
-                })
-            }),
-        ),
-        (
-            OPERATIONS[4],
-            measure(c, empty, |c, i| {
-                count(c, || {
                     black_box(black_box(all[i].2).isqrt());
                 })
             }),
         ),
         (
-            OPERATIONS[5],
+            OPERATIONS[4],
             measure(c, empty, |c, i| {
                 count(c, || {
                     black_box(sqrt_floor(black_box(all[i].2)));

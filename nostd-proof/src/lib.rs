@@ -133,7 +133,6 @@ pub fn exercise_intmath() {
     if let Some(reciprocal) = intmath::Reciprocal::new(black_box(3 << 27)) {
         black_box(reciprocal.quotient(black_box(1 << 40)));
     }
-    black_box(intmath::quotient(black_box(-5), black_box(7)));
     black_box(intmath::normalised_inverse(black_box(3 << 30)));
     black_box(intmath::sqrt_floor(black_box(1 << 40)));
 }

@@ -4,7 +4,7 @@
 //! `black_box`); two runs, CALLS and 2 CALLS, differenced, give instructions per call.
 //! `host-intmath time` prints nanoseconds per call of each operation instead.
 
-use footprint_core::intmath::{quotient, sqrt_floor, Reciprocal};
+use footprint_core::intmath::{sqrt_floor, Reciprocal};
 use footprint_firmware::intmath_costs::{inputs, OPERATIONS};
 use std::hint::black_box;
 use std::time::Instant;
@@ -25,9 +25,6 @@ fn run(operation: &str, calls: usize) -> Option<()> {
             if let Some(r) = black_box(reciprocals[i % n]) {
                 black_box(r.quotient(black_box(all[i % n].0)));
             }
-        }),
-        "quotient" => (0..calls).for_each(|i| {
-            black_box(quotient(black_box(all[i % n].0), black_box(all[i % n].1)));
         }),
         "u64-isqrt" => (0..calls).for_each(|i| {
             black_box(black_box(all[i % n].2).isqrt());
