@@ -24,5 +24,4 @@ pub mod study;
 pub mod vectors;
 pub mod world;
 
-pub use fixed;
 pub use footprint_core;
