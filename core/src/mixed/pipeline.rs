@@ -3,13 +3,12 @@
 //! Points are written `@p`: a word @p holds `raw 2^-p`; `M` is the mantissa point, `T` the
 //! wide point ([`super::wide`]). Every static site's range is stated where it is formed.
 
-use super::num::Num;
+use super::num::{Exponent, Num};
 use super::wide::{self, m_frac, t_frac, Block, Real, Wide};
 use crate::effects::Effects;
 use crate::eigen::{Exact, Table};
 use crate::face::{Face, FaceAxes};
 use crate::flags::Flags;
-use crate::scalar::Exponent;
 use core::cmp::Ordering;
 
 /// The point of the plain outputs lod and step: `|x| < 32` (5 integer bits and a sign).
@@ -808,27 +807,27 @@ fn assembly<F: Num>(
 #[allow(missing_docs)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Stage<F: Num> {
-    /// Step 1, [`frame`]: n_I's and h's mantissas.
+    /// Step 1, `frame`: n_I's and h's mantissas.
     Frame { n: [F; 3], h: [F; 3], frame: Frame<F>, flags: Flags },
-    /// Step 2, [`perturbed_normal`].
+    /// Step 2, `perturbed_normal`.
     Normal { n: [F; 3], frame: Frame<F>, b: Block<F, 2>, n_mod: Block<F, 3> },
-    /// Step 3, [`reflect`]: v's mantissas.
+    /// Step 3, `reflect`: v's mantissas.
     Reflect { v: [F; 3], n: Block<F, 3>, reflection: Reflection<F>, flags: Flags },
-    /// Step 4, [`derivative`]: dv's exponent relative to v's, dn's to n_I's.
+    /// Step 4, `derivative`: dv's exponent relative to v's, dn's to n_I's.
     Derivative { v: [F; 3], dv: Block<F, 3>, n: Block<F, 3>, dn: Block<F, 3>, nn: F, vn: F, dr: Block<F, 3> },
-    /// Step 7, [`bump_derivative`] of a frame vector w.
+    /// Step 7, `bump_derivative` of a frame vector w.
     BumpDerivative { v: [F; 3], n: Block<F, 3>, w: [F; 3], vn: F, dr: Block<F, 3> },
-    /// [`rotate`] (the centre ray).
+    /// `rotate` (the centre ray).
     Rotate { a: [[F; 3]; 3], x: Block<F, 3>, y: Block<F, 3> },
-    /// Step 5, [`select_face`].
+    /// Step 5, `select_face`.
     Face { ray: Block<F, 3>, sample: FaceSample<F>, flags: Flags },
-    /// [`project`] (without rotation).
+    /// `project` (without rotation).
     Project { face: Face, uv: [F; 2], x: Block<F, 3>, y: Block<F, 2> },
-    /// [`jacobian`] (with rotation).
+    /// `jacobian` (with rotation).
     Jacobian { face: Face, uv: [F; 2], a: [[F; 3]; 3], p: [[F; 3]; 2] },
-    /// [`transform`] (with rotation).
+    /// `transform` (with rotation).
     Transform { p: [[F; 3]; 2], x: Block<F, 3>, y: Block<F, 2> },
-    /// Steps 6-7, [`factor`]; without bump, `m_e`, `rough` and `n_len` are zero.
+    /// Steps 6-7, `factor`; without bump, `m_e`, `rough` and `n_len` are zero.
     Factor {
         inv: F,
         inv_e: F::Exp,
@@ -839,10 +838,33 @@ pub enum Stage<F: Num> {
         n_len: F,
         f: Block<F, 8>,
     },
-    /// Steps 6-9, [`eigen`].
+    /// Steps 6-9, `eigen`.
     Eigen { f: Block<F, 8>, eigen: Eigen<F>, flags: Flags },
-    /// Steps 9-10, [`assembly`]: fs and aniso as clamped.
+    /// Steps 9-10, `assembly`: fs and aniso as clamped.
     Assembly { l1sq: Real<F>, l2sq: Real<F>, major: [F; 2], fs: u32, aniso: u32, out: Assembly<F>, flags: Flags },
+}
+
+impl<F: Num> Stage<F> {
+    /// The stage's name, as `hdl-tests/INTERFACE.md` and `footprint vectors` name its file
+    /// (`frame`, `normal`, `reflect`, `derivative`, `bump_derivative`, `rotate`, `face`,
+    /// `project`, `jacobian`, `transform`, `factor`, `eigen`, `assembly`).
+    pub const fn name(&self) -> &'static str {
+        match self {
+            Stage::Frame { .. } => "frame",
+            Stage::Normal { .. } => "normal",
+            Stage::Reflect { .. } => "reflect",
+            Stage::Derivative { .. } => "derivative",
+            Stage::BumpDerivative { .. } => "bump_derivative",
+            Stage::Rotate { .. } => "rotate",
+            Stage::Face { .. } => "face",
+            Stage::Project { .. } => "project",
+            Stage::Jacobian { .. } => "jacobian",
+            Stage::Transform { .. } => "transform",
+            Stage::Factor { .. } => "factor",
+            Stage::Eigen { .. } => "eigen",
+            Stage::Assembly { .. } => "assembly",
+        }
+    }
 }
 
 /// Where [`trace`] tells each stage's values.
@@ -1076,7 +1098,9 @@ mod tests {
     }
 
     /// The unrolled table search counts the splits the test passes, as a linear scan does,
-    /// for pairs of every sign and size (fixed and float, 10 and 16 entries).
+    /// for pairs of every sign and size (fixed and float; the tables of 10, 16, 32 and 64
+    /// entries, the smallest, 2 and 3, and an odd 33), and for pairs on and beside each
+    /// split of the 10-entry table.
     macro_rules! table_search_counts_the_passing_splits {
         ($name:ident, $t:ty, $make:expr, $nudge:expr) => {
             #[test]
@@ -1095,9 +1119,12 @@ mod tests {
                 let mut r = 0x9e37_79b9_7f4a_7c15u64;
                 for _ in 0..20_000 {
                     let (d, b2) = (make(next(&mut r)), make(next(&mut r)));
+                    check::<2>(d, b2);
+                    check::<3>(d, b2);
                     check::<10>(d, b2);
                     check::<16>(d, b2);
                     check::<32>(d, b2);
+                    check::<33>(d, b2);
                     check::<64>(d, b2);
                 }
                 // Pairs on each split of the 10-entry table and a step either side.
@@ -1125,6 +1152,47 @@ mod tests {
         |x| (x as i32 as f32) / 2f32.powi(31 + (x % 8) as i32),
         |x, step| f32::from_bits(x.to_bits().wrapping_add_signed(i32::from(step)))
     );
+
+    /// N from the leading bits and one comparison is the smallest k of the doubling loop
+    /// (`2^k max(L2, 1) >= max(L1, 1)` for k <= max_aniso_log2, else max_aniso_log2 with
+    /// `aniso_clamped`), on a grid of axes from 2^-6 to 2^20 texels with mantissas across
+    /// [1/2, 1), in every fixed format and f32 and f64.
+    macro_rules! probe_count_is_the_doubling_loop {
+        ($name:ident, $t:ty) => {
+            #[test]
+            fn $name() {
+                type F = $t;
+                let one = Real::<F>::one();
+                let at_least_one = |l: Real<F>| if wide::cmp_reals(&l, &one) == Ordering::Less { one } else { l };
+                // m / 256 times 2^e (an exponent change in fixed point, exact in floats).
+                let real = |m: i64, e: i32| Block::<F, 1>::new([F::constant(m << 54, m_frac::<F>())], 0).scaled(e);
+                let major = [<F as Num>::ZERO, F::int(1, m_frac::<F>())];
+                for (m1, m2) in [(128, 128), (128, 255), (255, 128), (200, 129), (129, 200), (255, 255)] {
+                    for e1 in -6..20 {
+                        for e2 in -6..=e1 {
+                            for aniso in [0, 1, 4, 16] {
+                                let axes = [real(m1, e1), real(m2, e2)];
+                                let mut flags = Flags::NONE;
+                                // Face size 2: L = lambda 2^(fs - 1) is lambda itself.
+                                let (k, _, _) = assemble(&axes, &major, 1, aniso, &mut flags);
+                                let (c1, c2) = (at_least_one(axes[0]), at_least_one(axes[1]));
+                                let looped =
+                                    (0..=aniso).find(|&j| wide::cmp_reals(&c2.scaled(j as i32), &c1) != Ordering::Less);
+                                assert_eq!(k, looped.unwrap_or(aniso), "{m1}@{e1} {m2}@{e2} aniso {aniso}");
+                                let clamped = flags.contains(Flags::ANISO_CLAMPED);
+                                assert_eq!(clamped, looped.is_none(), "{m1}@{e1} {m2}@{e2} aniso {aniso}");
+                            }
+                        }
+                    }
+                }
+            }
+        };
+    }
+    probe_count_is_the_doubling_loop!(probe_count_fx64, i64);
+    probe_count_is_the_doubling_loop!(probe_count_fx32, i32);
+    probe_count_is_the_doubling_loop!(probe_count_fx16, i16);
+    probe_count_is_the_doubling_loop!(probe_count_f64, f64);
+    probe_count_is_the_doubling_loop!(probe_count_f32, f32);
 
     /// The frame test's shortcut: for normalised h and n whose normalised cross product has
     /// exponent k >= -7, the exact comparison passes (it is skipped there).
