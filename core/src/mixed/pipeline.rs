@@ -949,14 +949,14 @@ pub fn footprint<F: Num, E: Effects, V: Eigenvectors>(frag: &Fragment<F>) -> Foo
 pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>, sink: &mut S) -> Footprint<F> {
     let mut flags = Flags::NONE;
     let (fs, aniso) = (frag.face_size_log2.min(30), frag.max_aniso_log2.min(16));
-    if !inputs_finite::<F, E>(frag) {
-        return degenerate(fs, Flags::SATURATED);
-    }
+    // Floats check their inputs only where a non-finite one can have gone: an early
+    // return, a non-finite output or the frame fallback (see `checked`).
+    let early = |flags: Flags| degenerate(fs, if inputs_finite::<F, E>(frag) { flags } else { Flags::SATURATED });
     // Each group's base vector's exponent drops out (the method is homogeneous in each
     // group); the derivatives keep theirs relative to it.
     let (v, n_i) = (frag.v, frag.n);
     if n_i.is_zero() {
-        return degenerate(fs, flags);
+        return early(flags);
     }
     let (dv_dx, dv_dy) = (relative(&frag.dv_dx, v.e), relative(&frag.dv_dy, v.e));
     let (dn_dx, dn_dy) = if E::CURVATURE {
@@ -986,7 +986,7 @@ pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>
     sink.put(|| Stage::Reflect { v, n, reflection: r, flags: flags.since(before) });
     // v = 0 gives v_r = 0; a float's n.n may overflow first (0 times infinity is NaN).
     if r.ray.is_zero() || (!F::Exp::CARRIED && v == [F::ZERO; 3]) {
-        return degenerate(fs, flags);
+        return early(flags);
     }
     let dr = [
         traced_derivative::<F, E, S>(&v, &dv_dx, &n, &dn_dx, &r, sink),
@@ -1038,7 +1038,7 @@ pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>
         out,
         flags: flags.since(before),
     });
-    let mut fp = Footprint {
+    let fp = Footprint {
         face: sample.face,
         uv: sample.uv,
         k: eig.k,
@@ -1050,25 +1050,49 @@ pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>
         step: out.step,
         flags,
     };
-    if !F::Exp::CARRIED {
+    checked::<F, E>(fp, frag, fs)
+}
+
+/// Floats: the footprint of a fragment with a non-finite input is the degenerate one with
+/// `saturated`. Such an input reaches an output as infinity or NaN, except in h, where the
+/// frame test fails for it and raises `frame_fallback` (every input the effect set reads
+/// feeds the outputs through arithmetic; `tests/non_finite.rs` replaces each in turn); so
+/// the inputs are checked only when an output is not finite or the frame fell back, and a
+/// finite run's non-finite outputs are an overflow, saturated. Fixed point: `fp`.
+#[inline(always)]
+fn checked<F: Num, E: Effects>(mut fp: Footprint<F>, frag: &Fragment<F>, fs: u32) -> Footprint<F> {
+    if F::Exp::CARRIED {
+        return fp;
+    }
+    let outputs_finite = outputs_finite(&fp);
+    if outputs_finite && !fp.flags.contains(Flags::FRAME_FALLBACK) {
+        return fp;
+    }
+    if !inputs_finite::<F, E>(frag) {
+        return degenerate(fs, Flags::SATURATED);
+    }
+    if !outputs_finite {
         saturate_overflow(&mut fp);
     }
     fp
 }
 
-/// Floats: an overflow shows as an infinite or NaN output; each becomes the largest finite
-/// value of its sign (NaN: 0) with `saturated`, a non-finite or zero r1 the isotropic
-/// (0, 1).
+/// Whether every float output is finite.
 #[inline(always)]
-fn saturate_overflow<F: Num>(fp: &mut Footprint<F>) {
+fn outputs_finite<F: Num>(fp: &Footprint<F>) -> bool {
     // Written out, not chained iterators: LLVM kept a chain's fold out of line.
     let [u, v] = fp.uv;
     let [a, b, c] = fp.k.m;
     let ([l1, l2], [s1, s2], [r1, r2]) = (fp.axes.m, fp.step, fp.major);
-    let values = [u, v, a, b, c, l1, l2, s1, s2, r1, r2, fp.lod];
-    if finite(&values) {
-        return;
-    }
+    finite(&[u, v, a, b, c, l1, l2, s1, s2, r1, r2, fp.lod])
+}
+
+/// Floats: an overflow shows as an infinite or NaN output; each becomes the largest finite
+/// value of its sign (NaN: 0) with `saturated`, a non-finite or zero r1 the isotropic
+/// (0, 1). Cold: only an overflowing run comes here.
+#[cold]
+fn saturate_overflow<F: Num>(fp: &mut Footprint<F>) {
+    let [r1, r2] = fp.major;
     fp.flags.insert(Flags::SATURATED);
     let fix = |x: &mut F| {
         if !x.is_finite() {
