@@ -950,7 +950,7 @@ pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>
     let mut flags = Flags::NONE;
     let (fs, aniso) = (frag.face_size_log2.min(30), frag.max_aniso_log2.min(16));
     // Floats check their inputs only where a non-finite one can have gone: an early
-    // return, a non-finite output or the frame fallback (see `checked`).
+    // return, a non-finite output or the frame fallback (see `rechecked`).
     let early = |flags: Flags| degenerate(fs, if inputs_finite::<F, E>(frag) { flags } else { Flags::SATURATED });
     // Each group's base vector's exponent drops out (the method is homogeneous in each
     // group); the derivatives keep theirs relative to it.
@@ -958,12 +958,7 @@ pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>
     if n_i.is_zero() {
         return early(flags);
     }
-    let (dv_dx, dv_dy) = (relative(&frag.dv_dx, v.e), relative(&frag.dv_dy, v.e));
-    let (dn_dx, dn_dy) = if E::CURVATURE {
-        (relative(&frag.dn_dx, n_i.e), relative(&frag.dn_dy, n_i.e))
-    } else {
-        (Block::ZERO, Block::ZERO)
-    };
+    let (v_e, n_e) = (v.e, n_i.e);
     let (v, n_i) = (v.m, n_i.m);
     let fr = if E::BUMP {
         let before = flags;
@@ -988,6 +983,14 @@ pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>
     if r.ray.is_zero() || (!F::Exp::CARRIED && v == [F::ZERO; 3]) {
         return early(flags);
     }
+    // The derivatives are read here, where they are used: read before the frame's roots (a
+    // call on the M4F) they were spilled to the stack around it.
+    let (dv_dx, dv_dy) = (relative(&frag.dv_dx, v_e), relative(&frag.dv_dy, v_e));
+    let (dn_dx, dn_dy) = if E::CURVATURE {
+        (relative(&frag.dn_dx, n_e), relative(&frag.dn_dy, n_e))
+    } else {
+        (Block::ZERO, Block::ZERO)
+    };
     let dr = [
         traced_derivative::<F, E, S>(&v, &dv_dx, &n, &dn_dx, &r, sink),
         traced_derivative::<F, E, S>(&v, &dv_dy, &n, &dn_dy, &r, sink),
@@ -1038,7 +1041,7 @@ pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>
         out,
         flags: flags.since(before),
     });
-    let fp = Footprint {
+    let mut fp = Footprint {
         face: sample.face,
         uv: sample.uv,
         k: eig.k,
@@ -1050,31 +1053,25 @@ pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>
         step: out.step,
         flags,
     };
-    checked::<F, E>(fp, frag, fs)
+    if !F::Exp::CARRIED && (!outputs_finite(&fp) || fp.flags.contains(Flags::FRAME_FALLBACK)) {
+        rechecked::<F, E>(&mut fp, frag, fs);
+    }
+    fp
 }
 
 /// Floats: the footprint of a fragment with a non-finite input is the degenerate one with
 /// `saturated`. Such an input reaches an output as infinity or NaN, except in h, where the
 /// frame test fails for it and raises `frame_fallback` (every input the effect set reads
 /// feeds the outputs through arithmetic; `tests/non_finite.rs` replaces each in turn); so
-/// the inputs are checked only when an output is not finite or the frame fell back, and a
-/// finite run's non-finite outputs are an overflow, saturated. Fixed point: `fp`.
-#[inline(always)]
-fn checked<F: Num, E: Effects>(mut fp: Footprint<F>, frag: &Fragment<F>, fs: u32) -> Footprint<F> {
-    if F::Exp::CARRIED {
-        return fp;
-    }
-    let outputs_finite = outputs_finite(&fp);
-    if outputs_finite && !fp.flags.contains(Flags::FRAME_FALLBACK) {
-        return fp;
-    }
+/// [`trace`] checks the inputs, here, only when an output is not finite or the frame fell
+/// back. A finite run's non-finite outputs are an overflow, saturated.
+#[cold]
+fn rechecked<F: Num, E: Effects>(fp: &mut Footprint<F>, frag: &Fragment<F>, fs: u32) {
     if !inputs_finite::<F, E>(frag) {
-        return degenerate(fs, Flags::SATURATED);
+        *fp = degenerate(fs, Flags::SATURATED);
+    } else if !outputs_finite(fp) {
+        saturate_overflow(fp);
     }
-    if !outputs_finite {
-        saturate_overflow(&mut fp);
-    }
-    fp
 }
 
 /// Whether every float output is finite.
@@ -1089,8 +1086,8 @@ fn outputs_finite<F: Num>(fp: &Footprint<F>) -> bool {
 
 /// Floats: an overflow shows as an infinite or NaN output; each becomes the largest finite
 /// value of its sign (NaN: 0) with `saturated`, a non-finite or zero r1 the isotropic
-/// (0, 1). Cold: only an overflowing run comes here.
-#[cold]
+/// (0, 1).
+#[inline(always)]
 fn saturate_overflow<F: Num>(fp: &mut Footprint<F>) {
     let [r1, r2] = fp.major;
     fp.flags.insert(Flags::SATURATED);
