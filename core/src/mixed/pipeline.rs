@@ -567,7 +567,8 @@ fn eigen<F: Num, E: Effects, V: Eigenvectors>(f: &Block<F, 8>, flags: &mut Flags
         // det / lambda1^2 for mantissas in [1/2, 1): in (1/2, 2) @M.
         let [ratio] = quotients([F::widen(det.v())], m, lambda1_sq.v(), m, m);
         let ratio = Block { m: [ratio], e: det.e.plus(-lambda1_sq.e.get()) }.halved_below_one();
-        let ratio = if ratio.v() < F::ZERO { Real::ZERO } else { ratio };
+        // (Floats: a sum of squares over a positive value, never negative.)
+        let ratio = if F::Exp::CARRIED && ratio.v() < F::ZERO { Real::ZERO } else { ratio };
         if wide::cmp_reals(&ratio, &lambda1_sq) == Ordering::Greater {
             lambda1_sq
         } else {
@@ -1074,14 +1075,19 @@ fn rechecked<F: Num, E: Effects>(fp: &mut Footprint<F>, frag: &Fragment<F>, fs: 
     }
 }
 
-/// Whether every float output is finite.
+/// Whether every float output is finite, from the six the others follow from: uv, K and
+/// lambda1. With K finite, F's entries are (a and c bound their squares), so d = c - a is
+/// (|d| <= max(a, c)), the minors are finite or infinite and det K, a sum of their squares,
+/// is never NaN; q = |(d, 2b)| is finite or +inf, and so is lambda1^2 = (a + c + q)/2 >= q/2,
+/// never NaN (a NaN would give lambda1 = 0, as [`Num::sqrt`] roots it). With lambda1 finite
+/// too, q is, so r1 is (a table entry, or the unit vector of a finite nonzero pair);
+/// lambda2^2 lies in [0, lambda1^2], the step `(lambda1 / N) r1` is finite and lod's
+/// argument lies in [0, lambda1]. (`tests/whole_range.rs` drives finite inputs over the
+/// whole f64 range and finds no NaN among the outputs.)
 #[inline(always)]
 fn outputs_finite<F: Num>(fp: &Footprint<F>) -> bool {
-    // Written out, not chained iterators: LLVM kept a chain's fold out of line.
-    let [u, v] = fp.uv;
-    let [a, b, c] = fp.k.m;
-    let ([l1, l2], [s1, s2], [r1, r2]) = (fp.axes.m, fp.step, fp.major);
-    finite(&[u, v, a, b, c, l1, l2, s1, s2, r1, r2, fp.lod])
+    let ([u, v], [a, b, c]) = (fp.uv, fp.k.m);
+    finite(&[u, v, a, b, c, fp.axes.m[0]])
 }
 
 /// Floats: an overflow shows as an infinite or NaN output; each becomes the largest finite
