@@ -621,13 +621,12 @@ impl<const T: usize> Eigenvectors for Table<T> {
         let j = table_entry::<F, T>(d, b2);
         let (sin, cos) = (consts.sin.get(j).copied().unwrap_or(F::ZERO), consts.cos.get(j).copied().unwrap_or(F::ZERO));
         let neg = |x: F| F::narrow(F::neg(F::widen(x)));
-        let d_nonneg = d >= F::ZERO;
-        let negative = (b2 < F::ZERO) == d_nonneg;
-        let sin_a = if negative && b2 != F::ZERO { neg(sin) } else { sin };
-        if d_nonneg {
-            [sin_a, cos]
+        // sin carries alpha's sign, negative where 2b and c - a have opposite signs
+        // (b = 0: positive, so (cos, -sin) for c < a).
+        if d >= F::ZERO {
+            [if b2 < F::ZERO { neg(sin) } else { sin }, cos]
         } else {
-            [cos, neg(sin_a)]
+            [cos, if b2 > F::ZERO { sin } else { neg(sin) }]
         }
     }
 }
