@@ -115,7 +115,9 @@ pub trait Num: Copy + PartialEq + PartialOrd + Debug + Send + Sync + 'static {
     /// `floor(log2 |a|)` of a nonzero accumulator as an integer (fixed; the bits that differ
     /// from the sign), of its value (floats).
     fn lead(a: Self::Acc) -> i32;
-    /// `floor(sqrt(a))` (0 for `a <= 0`), the range keeping it inside the word.
+    /// `floor(sqrt(a))` (0 for `a <= 0`), the range keeping it inside the word; floats: the
+    /// rounded root (every caller's radicand is a sum of squares, never negative; a NaN
+    /// stays NaN).
     fn sqrt(a: Self::Acc) -> Self;
     /// `d` prepared as a divisor, `None` for zero.
     fn divisor(d: Self) -> Option<Self::Divisor>;
@@ -505,7 +507,7 @@ macro_rules! impl_float {
             }
             #[inline(always)]
             fn sqrt(a: $raw) -> Self {
-                let $v: $raw = if a > 0.0 { $sqrt(a) } else { 0.0 };
+                let $v: $raw = $sqrt(a);
                 $make
             }
             #[inline(always)]
@@ -627,6 +629,17 @@ fn ilogb_f64(x: f64) -> i32 {
     }
 }
 
+/// f32fast's root: micromath's bit-trick root, whose root of zero is not zero (2^-63), 0
+/// for zero and below.
+#[inline(always)]
+fn fast_sqrt_f32(a: f32) -> f32 {
+    if a > 0.0 {
+        micromath::F32Ext::sqrt(a)
+    } else {
+        0.0
+    }
+}
+
 /// f32fast's quotient: `a` times micromath's bit-trick reciprocal of `b` (its sign carried by
 /// the wrapping subtraction), and the exact quotient where the trick has no answer:
 /// |b| >= 2^127, infinities and NaN.
@@ -644,7 +657,7 @@ impl_float!(f64, f64, "f64", |x| x, |v| v, sqrt: libm::sqrt, div: |a: f64, b: f6
     log2: libm::log2, pow2: pow2_f64, ilogb: ilogb_f64, q62: q62_f64);
 impl_float!(f32, f32, "f32", |x| x, |v| v, sqrt: libm::sqrtf, div: |a: f32, b: f32| a / b,
     log2: log2_f32, pow2: pow2_f32, ilogb: ilogb_f32, q62: q62_f32);
-impl_float!(F32Fast, f32, "f32fast", |x| x.0, |v| F32Fast(v), sqrt: micromath::F32Ext::sqrt,
+impl_float!(F32Fast, f32, "f32fast", |x| x.0, |v| F32Fast(v), sqrt: fast_sqrt_f32,
     div: fast_div_f32, log2: micromath::F32Ext::log2, pow2: pow2_f32,
     ilogb: ilogb_f32, q62: q62_f32fast);
 

@@ -968,6 +968,16 @@ pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>
     } else {
         None
     };
+    // The derivatives are read after the frame: read before its roots (calls on the M4F)
+    // they were spilled to the stack around them. (Where they are read moves f32's x86
+    // and M4F counts by up to 25 instructions, each its own way: this place was the best
+    // for both of the places tried.)
+    let (dv_dx, dv_dy) = (relative(&frag.dv_dx, v_e), relative(&frag.dv_dy, v_e));
+    let (dn_dx, dn_dy) = if E::CURVATURE {
+        (relative(&frag.dn_dx, n_e), relative(&frag.dn_dy, n_e))
+    } else {
+        (Block::ZERO, Block::ZERO)
+    };
     let n = match &fr {
         Some(fr) => {
             let n = perturbed_normal(&n_i, fr, &frag.b);
@@ -983,14 +993,6 @@ pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>
     if r.ray.is_zero() || (!F::Exp::CARRIED && v == [F::ZERO; 3]) {
         return early(flags);
     }
-    // The derivatives are read here, where they are used: read before the frame's roots (a
-    // call on the M4F) they were spilled to the stack around it.
-    let (dv_dx, dv_dy) = (relative(&frag.dv_dx, v_e), relative(&frag.dv_dy, v_e));
-    let (dn_dx, dn_dy) = if E::CURVATURE {
-        (relative(&frag.dn_dx, n_e), relative(&frag.dn_dy, n_e))
-    } else {
-        (Block::ZERO, Block::ZERO)
-    };
     let dr = [
         traced_derivative::<F, E, S>(&v, &dv_dx, &n, &dn_dx, &r, sink),
         traced_derivative::<F, E, S>(&v, &dv_dy, &n, &dn_dy, &r, sink),
