@@ -41,20 +41,6 @@ impl std::ops::AddAssign for Ops {
     }
 }
 
-impl Ops {
-    /// `self - o`, each count at least 0.
-    fn minus(self, o: Ops) -> Ops {
-        Ops {
-            mul: self.mul.saturating_sub(o.mul),
-            add: self.add.saturating_sub(o.add),
-            quotient: self.quotient.saturating_sub(o.quotient),
-            sqrt: self.sqrt.saturating_sub(o.sqrt),
-            log2: self.log2.saturating_sub(o.log2),
-            normalise: self.normalise.saturating_sub(o.normalise),
-        }
-    }
-}
-
 thread_local! {
     /// The operations counted since the last [`take`].
     static COUNTED: Cell<Ops> = const { Cell::new(Ops { mul: 0, add: 0, quotient: 0, sqrt: 0, log2: 0, normalise: 0 }) };
@@ -180,17 +166,16 @@ impl Num for Counted {
     }
 }
 
-/// The name of the row of the float formats' input check (every value the effect set reads
-/// times 0, summed: one multiply and one add each), made before the first stage.
-pub const INPUT_CHECK: &str = "input check";
-/// The name of the row of the float formats' output check (the same on the 12 output
-/// values), made after the last stage.
+/// The name of the row of the float formats' output check (one multiply and one add on
+/// each of the six outputs the others follow from), made after the last stage. Their
+/// input check is made only where a non-finite input can have gone (an early return, a
+/// non-finite output or the frame fallback), so a fragment that runs through counts none.
 pub const OUTPUT_CHECK: &str = "output check";
 
 /// The operations of one stage, summed over its calls.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct StageOps {
-    /// The stage's name ([`Stage::name`]), or [`INPUT_CHECK`] or [`OUTPUT_CHECK`].
+    /// The stage's name ([`Stage::name`]), or [`OUTPUT_CHECK`].
     pub stage: &'static str,
     /// How often it ran (derivatives twice, each projection to the face once per column).
     pub calls: u32,
@@ -247,24 +232,15 @@ fn counted_fragment(f: &FragmentF64) -> Fragment<Counted> {
 }
 
 /// The operations of each stage for `f` run with effect set `E` and eigenvector mode `V`,
-/// in stage order: the input check first, then each stage `trace` told (its operations
-/// those made since the stage before, the input check's taken from the first), the output
-/// check last. The input check is counted alone on `f` with n = 0, which the pipeline
-/// answers as degenerate right after it.
+/// in stage order: each stage `trace` told (its operations those made since the stage
+/// before), the output check last.
 pub fn count_ops<E: Effects, V: Eigenvectors>(f: &FragmentF64) -> Vec<StageOps> {
     let frag = counted_fragment(f);
-    let mut none = PerStage::default();
-    take();
-    trace::<Counted, E, V, _>(&Fragment { n: Block { m: [Counted::ZERO; 3], e: Implicit }, ..frag }, &mut none);
-    let input = take();
     let mut stages = PerStage::default();
+    take();
     trace::<Counted, E, V, _>(&frag, &mut stages);
     let output = take();
-    let mut rows = vec![StageOps { stage: INPUT_CHECK, calls: 1, ops: input }];
-    rows.extend(stages.0);
-    if let Some(first) = rows.get_mut(1) {
-        first.ops = first.ops.minus(input);
-    }
+    let mut rows = stages.0;
     rows.push(StageOps { stage: OUTPUT_CHECK, calls: 1, ops: output });
     rows
 }
@@ -326,24 +302,20 @@ mod tests {
     /// dot products of three (a product and an add each) normalised together; `reflect` is
     /// n.n and v.n (3 + 3 each), then per component `prod - prod` (2 products, an add and a
     /// negation), one normalisation; an aperture `derivative` is n.dv (3 + 3) and per
-    /// component the same `prod - prod`, one normalisation. The float input check is one
-    /// multiply-add per value read: v, dv/dx, dv/dy, n and rho (13), with curvature dn/dx
-    /// and dn/dy (6), bump h, b and rough (8), rotation A (9); the output check one per
-    /// output value (uv, K, axes, step, r1, lod: 12).
+    /// component the same `prod - prod`, one normalisation. The output check is one
+    /// multiply-add per value checked (uv, K, lambda1: 6); a fragment that runs through
+    /// makes no input check, so reflect, the first stage without bump, counts its own.
     #[test]
     fn stages_match_a_count_by_hand() {
         for f in random_fragments(11, 20, EffectSet::FULL) {
             let full = count_ops::<Full, Table<10>>(&f);
             let rotate = stage(&full, "rotate").expect("rotate");
             assert_eq!((rotate.calls, rotate.ops), (1, ops(9, 9, 1)));
-            // With bump, reflect is not the first stage: nothing of the input check in it.
             assert_eq!(stage(&full, "reflect").map(|s| s.ops), Some(ops(12, 12, 1)));
-            assert_eq!(stage(&full, INPUT_CHECK).map(|s| s.ops), Some(ops(36, 36, 0)));
-            assert_eq!(stage(&full, OUTPUT_CHECK).map(|s| s.ops), Some(ops(12, 12, 0)));
+            assert_eq!(stage(&full, OUTPUT_CHECK).map(|s| s.ops), Some(ops(6, 6, 0)));
             let aperture = count_ops::<Aperture, Table<10>>(&f);
-            // Without bump reflect is the first stage: the input check was taken out of it.
             assert_eq!(stage(&aperture, "reflect").map(|s| s.ops), Some(ops(12, 12, 1)));
-            assert_eq!(stage(&aperture, INPUT_CHECK).map(|s| s.ops), Some(ops(13, 13, 0)));
+            assert_eq!(stage(&aperture, OUTPUT_CHECK).map(|s| s.ops), Some(ops(6, 6, 0)));
             let derivative = stage(&aperture, "derivative").expect("derivative");
             assert_eq!((derivative.calls, derivative.ops), (2, ops(18, 18, 2)));
         }
@@ -360,7 +332,7 @@ mod tests {
             let names: Vec<_> = aperture.iter().map(|s| s.stage).collect();
             assert_eq!(
                 names,
-                [INPUT_CHECK, "reflect", "derivative", "face", "project", "factor", "eigen", "assembly", OUTPUT_CHECK]
+                ["reflect", "derivative", "face", "project", "factor", "eigen", "assembly", OUTPUT_CHECK]
             );
             assert!(bump_stages.iter().all(|s| stage(&aperture, s).is_none()), "{names:?}");
             assert_eq!(stage(&aperture, "project").map(|s| s.calls), Some(2));
