@@ -586,8 +586,9 @@ const OPS_NOTE: &str = "Counted by an instrumented float format (an f64 inside, 
     log2 and normalisation (one per block formed, the values of a group scaled together: a leading-bit search \
     and one shift per value in fixed point, the identity in floats), each stage given what was counted since \
     the stage before it (`trace`'s sink; calls: how often the stage ran). Exponent changes, shifts, comparisons \
-    and divisor preparation are not counted. The input and output checks are the float formats' finiteness \
-    tests (a multiply and an add per value), which fixed point does not make; fixed point's stages differ from \
+    and divisor preparation are not counted. The output check is the float formats' overflow \
+    test (a multiply and an add on each of six outputs), which fixed point does not make (their input check \
+    runs only where a non-finite input can have gone, so a fragment that runs through counts none); fixed point's stages differ from \
     these float counts only in a few places (the frame's exact parallel test, skipped where its shortcut \
     holds; the exact eigenvectors' rounding to nearest).";
 
