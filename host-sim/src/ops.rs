@@ -8,7 +8,6 @@ use crate::fragment::FragmentF64;
 use footprint_core::mixed::num::TableIn;
 use footprint_core::mixed::pipeline::{trace, Eigenvectors, Sink, Stage};
 use footprint_core::mixed::{Block, Fragment, Num};
-use footprint_core::table::TableConstants;
 use footprint_core::{EffectSet, Effects, Implicit};
 use std::cell::Cell;
 
@@ -64,24 +63,20 @@ fn take() -> Ops {
 #[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
 pub struct Counted(pub f64);
 
-/// The eigenvector table in [`Counted`]: `f64`'s constants (the same Q62 conversion,
-/// written again because a trait method cannot run in a constant; a unit test compares).
+/// The eigenvector table in [`Counted`]: `f64`'s constants ([`TableIn::F64`]), wrapped.
 struct CountedTable<const T: usize>;
 
 impl<const T: usize> CountedTable<T> {
     const VALUES: TableIn<Counted, T> = {
-        const fn q62(bits: i64) -> Counted {
-            Counted(bits as f64 * (1.0 / 4_611_686_018_427_387_904.0))
-        }
-        let q = TableConstants::<T>::VALUES;
+        let f = TableIn::<f64, T>::F64;
         let zero = Counted(0.0);
         let mut t = TableIn { sin: [zero; T], cos: [zero; T], split_sin: [zero; T], split_cos: [zero; T] };
         let mut j = 0;
         while j < T {
-            t.sin[j] = q62(q.sin[j]);
-            t.cos[j] = q62(q.cos[j]);
-            t.split_sin[j] = q62(q.split_sin[j]);
-            t.split_cos[j] = q62(q.split_cos[j]);
+            t.sin[j] = Counted(f.sin[j]);
+            t.cos[j] = Counted(f.cos[j]);
+            t.split_sin[j] = Counted(f.split_sin[j]);
+            t.split_cos[j] = Counted(f.split_cos[j]);
             j += 1;
         }
         t

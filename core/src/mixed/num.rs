@@ -193,6 +193,12 @@ pub struct TableIn<F, const T: usize> {
     pub split_cos: [F; T],
 }
 
+impl<const T: usize> TableIn<f64, T> {
+    /// f64's table, the constant behind `<f64 as Num>::table` (for a format that wraps f64
+    /// and must build its own in a constant, where no trait method runs).
+    pub const F64: Self = Tables::<f64, T>::VALUES;
+}
+
 /// Where each format's [`TableIn`] is computed (one associated constant per format).
 struct Tables<F, const T: usize>(PhantomData<F>);
 
