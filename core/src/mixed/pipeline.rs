@@ -1080,9 +1080,8 @@ fn rechecked<F: Num, E: Effects>(fp: &mut Footprint<F>, frag: &Fragment<F>, fs: 
 /// lambda1. With K finite, F's entries are (a and c bound their squares), so d = c - a is
 /// (|d| <= max(a, c)), the minors are finite or infinite and det K, a sum of their squares,
 /// is never NaN; q = |(d, 2b)| is finite or +inf, and so is lambda1^2 = (a + c + q)/2 >= q/2,
-/// never NaN (a NaN would give lambda1 = 0, as [`Num::sqrt`] roots it). With lambda1 finite
-/// too, q is, so r1 is (a table entry, or the unit vector of a finite nonzero pair);
-/// lambda2^2 lies in [0, lambda1^2], the step `(lambda1 / N) r1` is finite and lod's
+/// never NaN. With lambda1 finite too, q is, so r1 is (a table entry, or the unit vector of
+/// a finite nonzero pair); lambda2^2 lies in [0, lambda1^2], the step `(lambda1 / N) r1` is finite and lod's
 /// argument lies in [0, lambda1]. (`tests/whole_range.rs` drives finite inputs over the
 /// whole f64 range and finds no NaN among the outputs.)
 #[inline(always)]
