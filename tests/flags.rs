@@ -78,7 +78,7 @@ fn face_tie(format: Format) {
 /// Isotropic: a mirror seen head-on; K = a I exactly, r1 = (0, 1).
 fn isotropic(format: Format) {
     let f = fragment([0.0, 0.0, -64.0], [0.0, 0.0, 1.0]);
-    let fp = support::core_with(&f, format, TableMode::Table(10));
+    let fp = support::core_with(&f, format, TableMode::Table10);
     assert!(has(&fp, Flags::ISOTROPIC), "{fp:?}");
     assert_eq!(fp.major[0], 0.0);
     assert!(fp.major[1] > 0.999);

@@ -94,7 +94,7 @@ fn isotropic_and_diagonal_k(format: Format) {
     f.dv_dx = DVec3::new(1.0, 1.0, 0.0);
     f.dv_dy = DVec3::new(0.5, -0.5, 0.0);
     // D columns (1, -1)/100 and (0.5, 0.5)/100: K = [[1.25, -0.75], [-0.75, 1.25]] / 1e4.
-    for mode in [TableMode::Table(10), TableMode::Exact] {
+    for mode in [TableMode::Table10, TableMode::Exact] {
         let fp = support::core_with(&f, format, mode);
         assert!(!Flags(fp.flags).contains(Flags::ISOTROPIC));
         if bounds(format).is_some() {
@@ -207,7 +207,7 @@ fn table_angle_error(format: Format) {
         let mut f = fragment([0.0, 0.0, -100.0], [0.0, 0.0, 1.0]);
         f.dv_dx = DVec3::new(3.0 * t.cos(), 3.0 * t.sin(), 0.0);
         f.dv_dy = DVec3::new(-t.sin(), t.cos(), 0.0);
-        let table = support::core_with(&f, format, TableMode::Table(10));
+        let table = support::core_with(&f, format, TableMode::Table10);
         let exact = support::core_with(&f, format, TableMode::Exact);
         let d = (table.major[1].atan2(table.major[0]) - exact.major[1].atan2(exact.major[0]))
             .to_degrees()

@@ -42,7 +42,7 @@ fn reflection_keeps_angle(format: Format) {
 
 fn outputs_are_well_formed(format: Format) {
     proptest!(config(300), |(f in effect_sets().prop_flat_map(fragments))| {
-        let fp = crate::support::core_with(&f, format, TableMode::Table(10));
+        let fp = crate::support::core_with(&f, format, TableMode::Table10);
         crate::support::assert_well_formed(&fp, &f, format, format.name());
         let unit = fp.major[0].hypot(fp.major[1]);
         // The table's sin/cos pairs are rounded to nearest: |r1| = 1 within 2 LSB.

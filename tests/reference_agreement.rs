@@ -134,11 +134,11 @@ fn core_issue_example(format: Format) {
 fn study_measures_table_and_format_errors() {
     use footprint_sim::accuracy::{accuracy, EFFECT_SETS};
     use footprint_sim::formats::TableMode;
-    let (_, set) = EFFECT_SETS[3];
+    let set = EFFECT_SETS[3];
     let frags: Vec<_> = footprint_sim::corpus::random_fragments(9, 300, set).into_iter().map(|f| (f, set)).collect();
     let exact = accuracy(&frags, Format::F64, TableMode::Exact);
     assert!(exact.lod[0] < 1e-9 && exact.angle[1] < 1e-6 && exact.face_mismatches == 0, "{exact:?}");
-    let table = accuracy(&frags, Format::F64, TableMode::Table(10));
+    let table = accuracy(&frags, Format::F64, TableMode::Table10);
     assert!(table.angle[1] <= 2.5 + 1e-6 && table.angle[1] > 1.5, "{table:?}");
     let coarse = accuracy(&frags, Format::Fx16, TableMode::Exact);
     assert!(coarse.lod[0] > exact.lod[0] && coarse.k_rel_p99 > 1e-4, "{coarse:?}");

@@ -56,7 +56,7 @@ fn core_matches_reference_in_quality() {
     for (w, run) in runs() {
         let r = psnr(run, Method::Reference);
         let exact = psnr(run, Method::Core(Format::Fx32, TableMode::Exact));
-        let table = psnr(run, Method::Core(Format::Fx32, TableMode::Table(10)));
+        let table = psnr(run, Method::Core(Format::Fx32, TableMode::Table10));
         let name = &w.scene.name;
         assert!((exact - r).abs() < 0.3 || exact > 50.0, "{name}: core {exact:.2} vs reference {r:.2}");
         assert!(table > r.min(50.0) - 3.0, "{name}: table of 10 {table:.2} vs exact {r:.2}");
@@ -77,12 +77,12 @@ fn paraboloid_lod_stays_zero() {
 /// Effect sets follow the scene: only what it calls for runs.
 #[test]
 fn effect_sets_follow_the_scenes() {
-    let names = |s: &str| footprint_sim::render::effect_names(scene(s).0.effects);
+    let names = |s: &str| scene(s).0.effects.to_string();
     assert_eq!(names("flat-mirror"), "aperture");
-    assert_eq!(names("water"), "aperture + bump");
-    assert_eq!(names("cylinder"), "aperture + curvature");
-    assert_eq!(names("rotated-cube"), "aperture + curvature + rotation");
-    assert_eq!(names("scratched-sphere"), "aperture + curvature + bump");
+    assert_eq!(names("water"), "aperture+bump");
+    assert_eq!(names("cylinder"), "aperture+curvature");
+    assert_eq!(names("rotated-cube"), "aperture+curvature+rotation");
+    assert_eq!(names("scratched-sphere"), "aperture+curvature+bump");
 }
 
 /// The GPU peer beats point sampling too (it filters), and supersampling converges: more

@@ -182,7 +182,7 @@ fn paraboloid_cancellation(format: Format) {
         let mut f = FragmentF64::new(v, DVec3::new(-x / s, -y / s, 1.0));
         f.dn_dx = DVec3::new(-1.0 / s + x * dsx / (s * s), y * dsx / (s * s), 0.0);
         f.dn_dy = DVec3::new(x * dsy / (s * s), -1.0 / s + y * dsy / (s * s), 0.0);
-        let fp = check(&f, format, TableMode::Table(10), "paraboloid")?;
+        let fp = check(&f, format, TableMode::Table10, "paraboloid")?;
         prop_assert_eq!((fp.lod, fp.probes), (0.0, 1));
     });
 }

@@ -107,7 +107,7 @@ fn reference_and_trace_answer_the_whole_range() {
             Err(e) => prop_assert!(e.contains("not finite"), "{line}: {e}"),
         }
         // The trace converts every finite input.
-        if let Err(e) = eval::answer(&line, Engine::Trace(format, 10)) {
+        if let Err(e) = eval::answer(&line, Engine::Trace(format, TableMode::Table10)) {
             prop_assert!(false, "{line}: {e}");
         }
     });

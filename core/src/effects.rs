@@ -1,5 +1,7 @@
 //! Effect sets (method.md 2b): which stages a pipeline contains, fixed at compile time.
 
+use crate::names::{spelled, UnknownName};
+
 /// The effects a pipeline contains (method.md 2b), fixed at compile time: a pipeline whose
 /// `BUMP` is false contains no bump code. Aperture is always on.
 pub trait Effects: Copy + Default + Send + Sync + 'static {
@@ -45,12 +47,72 @@ impl EffectSet {
     /// Every effect.
     pub const FULL: EffectSet = EffectSet { curvature: true, bump: true, rotation: true };
 
-    /// The names of the effects on, `aperture` first (always on).
+    /// Every effect set, in the order of their names below.
+    pub const ALL: [EffectSet; 8] = {
+        const fn set(curvature: bool, bump: bool, rotation: bool) -> EffectSet {
+            EffectSet { curvature, bump, rotation }
+        }
+        [
+            set(false, false, false),
+            set(true, false, false),
+            set(false, true, false),
+            set(true, true, false),
+            set(false, false, true),
+            set(true, false, true),
+            set(false, true, true),
+            set(true, true, true),
+        ]
+    };
+
+    /// The set's name: its effects joined by `+`, `aperture` first (always on).
+    pub const fn name(self) -> &'static str {
+        match (self.curvature, self.bump, self.rotation) {
+            (false, false, false) => "aperture",
+            (true, false, false) => "aperture+curvature",
+            (false, true, false) => "aperture+bump",
+            (true, true, false) => "aperture+curvature+bump",
+            (false, false, true) => "aperture+rotation",
+            (true, false, true) => "aperture+curvature+rotation",
+            (false, true, true) => "aperture+bump+rotation",
+            (true, true, true) => "aperture+curvature+bump+rotation",
+        }
+    }
+
+    /// The names of the effects on, `aperture` first (always on): the parts of
+    /// [`name`](EffectSet::name).
     pub fn names(self) -> impl Iterator<Item = &'static str> {
-        [(true, "aperture"), (self.curvature, "curvature"), (self.bump, "bump"), (self.rotation, "rotation")]
-            .into_iter()
-            .filter(|(on, _)| *on)
-            .map(|(_, n)| n)
+        self.name().split('+')
+    }
+}
+
+spelled!(EffectSet);
+
+/// Reads an effect set's [`name`](EffectSet::name); `aperture` may be left out, the effects
+/// may come in any order and be separated by `,` as well, and `full` is every effect.
+impl core::str::FromStr for EffectSet {
+    type Err = UnknownName;
+
+    fn from_str(s: &str) -> Result<EffectSet, UnknownName> {
+        const UNKNOWN: UnknownName =
+            UnknownName { what: "effect set", expected: "aperture, full, or curvature, bump and rotation joined by +" };
+        if s == "full" {
+            return Ok(EffectSet::FULL);
+        }
+        let mut set = EffectSet::default();
+        for effect in s.split(['+', ',']).map(str::trim) {
+            let on = match effect {
+                "aperture" => continue,
+                "curvature" => &mut set.curvature,
+                "bump" => &mut set.bump,
+                "rotation" => &mut set.rotation,
+                _ => return Err(UNKNOWN),
+            };
+            if *on {
+                return Err(UNKNOWN);
+            }
+            *on = true;
+        }
+        Ok(set)
     }
 }
 

@@ -1,5 +1,7 @@
 //! Cube faces and their coordinate table (method.md section 1, OpenGL/Vulkan convention).
 
+use crate::names::{lookup, spelled, UnknownName};
+
 /// A cube face; the discriminant is the face code of method.md section 1.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[repr(u8)]
@@ -103,5 +105,16 @@ impl Face {
     /// Whether the major component is negative on this face.
     pub const fn is_negative(self) -> bool {
         matches!(self, Face::NegX | Face::NegY | Face::NegZ)
+    }
+}
+
+spelled!(Face);
+
+/// Reads a face's [`name`](Face::name).
+impl core::str::FromStr for Face {
+    type Err = UnknownName;
+
+    fn from_str(s: &str) -> Result<Face, UnknownName> {
+        lookup(s, &Face::ALL, Face::name).ok_or(UnknownName { what: "face", expected: "+x, -x, +y, -y, +z or -z" })
     }
 }

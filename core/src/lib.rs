@@ -13,7 +13,9 @@
 //! [`Sink`](mixed::pipeline::Sink) each stage's inputs and outputs. [`face`] holds the cube
 //! faces, [`flags`] the status flags, [`table`] the eigenvector table's constants, and
 //! [`intmath`] divides and takes square roots of integers by multiplication only, exactly
-//! (for 32-bit targets, whose 64-bit divide is a software routine).
+//! (for 32-bit targets, whose 64-bit divide is a software routine). [`names`] gives each
+//! vocabulary (effect sets, faces, table modes, stages) one spelling, with serde behind the
+//! `serde` feature.
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs, rust_2018_idioms, unused_qualifications)]
@@ -24,12 +26,14 @@ pub mod face;
 pub mod flags;
 pub mod intmath;
 pub mod mixed;
+pub mod names;
 pub mod table;
 
 pub use effects::{Aperture, Curved, EffectSet, Effects, Full, With};
-pub use eigen::{Exact, Table};
+pub use eigen::{Exact, Table, TableMode};
 pub use face::Face;
 pub use flags::Flags;
 pub use mixed::num::{Exponent, F32Fast, Implicit};
-pub use mixed::pipeline::trace;
+pub use mixed::pipeline::{trace, StageKind};
 pub use mixed::{footprint, Footprint, Fragment, Num};
+pub use names::UnknownName;

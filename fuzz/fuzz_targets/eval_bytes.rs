@@ -36,8 +36,8 @@ fn engine(name: &str, trace: bool, table: TableMode) -> Engine {
     match (trace, table) {
         (false, _) => Engine::Core(format, table),
         // `--trace` takes a table size (exact: refused on the command line).
-        (true, TableMode::Table(t)) => Engine::Trace(format, t),
-        (true, TableMode::Exact) => Engine::Trace(format, 64),
+        (true, TableMode::Exact) => Engine::Trace(format, TableMode::Table64),
+        (true, _) => Engine::Trace(format, table),
     }
 }
 

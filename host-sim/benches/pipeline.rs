@@ -31,9 +31,9 @@ fn formats(c: &mut Criterion) {
         let name = format!("{}-t10", format.name());
         footprint_sim::with_format!(format, F => bench_one::<F, footprint_core::Table<10>>(c, &name));
     }
-    for mode in TableMode::ALL.into_iter().filter(|m| *m != TableMode::Table(10)) {
+    for mode in TableMode::ALL.into_iter().filter(|m| *m != TableMode::Table10) {
         let name = format!("fx32-t{}", mode.name());
-        footprint_sim::with_table!(mode, V => bench_one::<i32, V>(c, &name));
+        footprint_sim::footprint_core::with_table!(mode, V => bench_one::<i32, V>(c, &name));
     }
 }
 

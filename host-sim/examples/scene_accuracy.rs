@@ -12,7 +12,7 @@ fn main() -> Result<(), String> {
         "| format | table | lod p99 | lod max | angle p99 (deg) | angle max | K rel p99 | N differs | saturated |"
     );
     println!("|---|---|---|---|---|---|---|---|---|");
-    for mode in [TableMode::Table(10), TableMode::Exact] {
+    for mode in [TableMode::Table10, TableMode::Exact] {
         for format in Format::ALL {
             let a = accuracy(&c.scenes, format, mode);
             println!(

@@ -18,12 +18,15 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// The effect sets of the study: each adds one stage to the previous.
-pub const EFFECT_SETS: [(&str, EffectSet); 4] = [
-    ("aperture", EffectSet { curvature: false, bump: false, rotation: false }),
-    ("+curvature", EffectSet { curvature: true, bump: false, rotation: false }),
-    ("+bump", EffectSet { curvature: true, bump: true, rotation: false }),
-    ("+rotation", EffectSet { curvature: true, bump: true, rotation: true }),
+pub const EFFECT_SETS: [EffectSet; 4] = [
+    EffectSet { curvature: false, bump: false, rotation: false },
+    EffectSet { curvature: true, bump: false, rotation: false },
+    EffectSet { curvature: true, bump: true, rotation: false },
+    EffectSet::FULL,
 ];
+
+/// The label of the scene corpus's rows (each scene with its own effect set).
+pub const SCENES: &str = "scenes";
 
 /// The corpus: fragments with the effect set each runs under.
 pub struct Corpus {
@@ -37,7 +40,7 @@ pub struct Corpus {
 /// `stride`-th hit pixel of each built-in scene at the quick size, and the hard cases.
 pub fn corpus(seed: u64, count: usize, stride: usize) -> Result<Corpus, String> {
     let mut synthetic = Vec::new();
-    for (i, (_, set)) in EFFECT_SETS.iter().enumerate() {
+    for (i, set) in EFFECT_SETS.iter().enumerate() {
         let mut frags = corpus::random_fragments(seed + i as u64, count, *set);
         frags.extend(hard::cases().into_iter().map(|c| c.fragment).filter(|f| crate::formats::effects_of(f) == *set));
         synthetic.push(frags);
@@ -134,7 +137,7 @@ pub struct Row {
     pub format: Format,
     /// Table mode.
     pub mode: TableMode,
-    /// Effect set name (`scenes` for the scene corpus with each scene's own set).
+    /// The effect set's name, or [`SCENES`] for the scene corpus with each scene's own set.
     pub effects: &'static str,
     /// Accuracy.
     pub accuracy: Accuracy,
@@ -201,7 +204,7 @@ pub fn markdown(rows: &[Row]) -> String {
 /// p99 < 1 degree.
 pub fn cheapest(rows: &[Row]) -> Option<&Row> {
     rows.iter()
-        .filter(|r| r.effects == "scenes" && r.accuracy.lod[1] < 0.1 && r.accuracy.angle[0] < 1.0)
+        .filter(|r| r.effects == SCENES && r.accuracy.lod[1] < 0.1 && r.accuracy.angle[0] < 1.0)
         .filter(|r| r.instructions.is_some())
         .min_by(|a, b| a.instructions.partial_cmp(&b.instructions).unwrap_or(std::cmp::Ordering::Equal))
 }
@@ -214,7 +217,7 @@ const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 /// Sans). Without the font no plot is written (and the study says so).
 pub fn plot(rows: &[Row], dir: &Path) -> Result<(), String> {
     use plotters::prelude::*;
-    let pts: Vec<&Row> = rows.iter().filter(|r| r.effects == "scenes" && r.instructions.is_some()).collect();
+    let pts: Vec<&Row> = rows.iter().filter(|r| r.effects == SCENES && r.instructions.is_some()).collect();
     if pts.is_empty() {
         return Ok(());
     }
@@ -300,7 +303,7 @@ pub fn cost_loop(format: Format, mode: TableMode, effects: EffectSet, count: usi
             cost_fragments(effects).iter().map(|f| convert::fragment::<F>(f).0).collect();
         with_effects!(effects, E => measured::<F, E, V>(&frags, count))
     }
-    crate::with_format!(format, F => crate::with_table!(mode, V => inner::<F, V>(effects, count)))
+    crate::with_format!(format, F => footprint_core::with_table!(mode, V => inner::<F, V>(effects, count)))
 }
 
 /// The measured loop: the pipeline alone on fragments converted before it, `count` calls.
@@ -390,7 +393,7 @@ fn collected(
     build: &CostBuild,
     format: Format,
     mode: TableMode,
-    effects: &str,
+    effects: EffectSet,
     count: usize,
     profile: &Path,
 ) -> Result<u64, String> {
@@ -400,7 +403,7 @@ fn collected(
         .arg(&build.exe)
         // A fixed-width count: the arguments' length moves the stack, and with it the
         // instruction count of memcpy on the pipeline's values (12 per fragment here).
-        .args(["cost", format.name(), &mode.name(), effects, &format!("{count:09}")])
+        .args(["cost", format.name(), mode.name(), effects.name(), &format!("{count:09}")])
         .output()
         .map_err(|e| format!("valgrind: {e}"))?;
     let text = String::from_utf8_lossy(&out.stderr);
@@ -424,7 +427,12 @@ fn collected(
 /// and 320 fragments, differenced (each of the 64 fragments four times; what is not per
 /// fragment cancels). The count at 64 must be 64 times that within a call's worth, or more
 /// than the pipeline runs in the measured loop. `Ok(None)` without valgrind.
-pub fn instructions(build: &CostBuild, format: Format, mode: TableMode, effects: &str) -> Result<Option<f64>, String> {
+pub fn instructions(
+    build: &CostBuild,
+    format: Format,
+    mode: TableMode,
+    effects: EffectSet,
+) -> Result<Option<f64>, String> {
     if !valgrind_present() {
         return Ok(None);
     }
@@ -450,7 +458,7 @@ pub fn per_function(
     build: &CostBuild,
     format: Format,
     mode: TableMode,
-    effects: &str,
+    effects: EffectSet,
     count: usize,
 ) -> Result<Option<String>, String> {
     if !valgrind_present() {
@@ -495,11 +503,6 @@ fn function_counts(annotate: &str) -> Vec<(String, u64)> {
     sums
 }
 
-/// The effect set called `name` in [`EFFECT_SETS`].
-pub fn effect_set(name: &str) -> Option<EffectSet> {
-    EFFECT_SETS.iter().find(|(n, _)| *n == name).map(|(_, e)| *e)
-}
-
 /// Runs the study and writes `accuracy.csv`, `accuracy.md`, `pareto.png` and `pareto.svg`
 /// into `out`.
 /// Returns the Markdown text.
@@ -516,7 +519,7 @@ pub fn run(quick: bool, out: &Path) -> Result<String, String> {
         (true, true) => Some(CostBuild::this()?),
         (true, false) => Some(CostBuild::measurement()?),
     };
-    let cost = |format: Format, mode: TableMode, effects: &str| match &build {
+    let cost = |format: Format, mode: TableMode, effects: EffectSet| match &build {
         Some(b) => instructions(b, format, mode, effects),
         None => Ok(None),
     };
@@ -524,31 +527,32 @@ pub fn run(quick: bool, out: &Path) -> Result<String, String> {
     // The scene corpus: each scene's own effect set; cost taken at the full set.
     for &format in &formats {
         for &mode in &tables {
-            let measured = !quick || mode == TableMode::Table(10) || format == Format::Fx32;
-            let instructions = if measured { cost(format, mode, "+rotation")? } else { None };
+            let measured = !quick || mode == TableMode::Table10 || format == Format::Fx32;
+            let instructions = if measured { cost(format, mode, EffectSet::FULL)? } else { None };
             rows.push(Row {
                 format,
                 mode,
-                effects: "scenes",
+                effects: SCENES,
                 accuracy: accuracy(&corpus.scenes, format, mode),
                 instructions,
             });
         }
     }
-    for (i, (name, set)) in EFFECT_SETS.iter().enumerate() {
+    for (i, set) in EFFECT_SETS.iter().enumerate() {
+        let name = set.name();
         let frags: Vec<_> = corpus.synthetic[i].iter().map(|f| (*f, *set)).collect();
         for &format in &formats {
             for &mode in &tables {
-                if quick && mode != TableMode::Table(10) {
+                if quick && mode != TableMode::Table10 {
                     continue;
                 }
-                let instructions = if quick { None } else { cost(format, mode, name)? };
+                let instructions = if quick { None } else { cost(format, mode, *set)? };
                 rows.push(Row { format, mode, effects: name, accuracy: accuracy(&frags, format, mode), instructions });
             }
         }
     }
-    let scenes: Vec<Row> = rows.iter().filter(|r| r.effects == "scenes").map(clone_row).collect();
-    let synthetic: Vec<Row> = rows.iter().filter(|r| r.effects != "scenes").map(clone_row).collect();
+    let scenes: Vec<Row> = rows.iter().filter(|r| r.effects == SCENES).map(clone_row).collect();
+    let synthetic: Vec<Row> = rows.iter().filter(|r| r.effects != SCENES).map(clone_row).collect();
     let mut md = String::new();
     let _ = writeln!(md, "Corpus: {} scene fragments (every {stride}th pixel of each built-in scene at the quick size, each with its scene's effect set), {count} random fragments per effect set plus the hard cases (seed 2026). Instructions per fragment: the full effect set for scene rows; {}.\n", corpus.scenes.len(), cost_note(build.as_ref()));
     let _ = writeln!(md, "### Scene corpus\n\n{}", markdown(&scenes));
@@ -563,7 +567,7 @@ pub fn run(quick: bool, out: &Path) -> Result<String, String> {
     }
     let _ = writeln!(md, "### Random and hard fragments, per effect set\n\n{}", markdown(&synthetic));
     let functions = match &build {
-        Some(b) => per_function(b, Format::Fx32, TableMode::Table(10), "+rotation", 2048)?,
+        Some(b) => per_function(b, Format::Fx32, TableMode::Table10, EffectSet::FULL, 2048)?,
         None => None,
     };
     if let Some(f) = functions {

@@ -61,7 +61,7 @@ pub enum Engine {
     Core(Format, TableMode),
     /// Every stage's values and raw bits (a fixed format, a table size): the stage vectors
     /// of `footprint vectors` for this one fragment.
-    Trace(Format, usize),
+    Trace(Format, TableMode),
 }
 
 /// A parsed line: the fragment and the effect set its keys call for.
@@ -149,9 +149,7 @@ pub fn evaluate(line: &ParsedLine, engine: Engine) -> FootprintF64 {
     match engine {
         Engine::Reference => reference::footprint(&line.fragment),
         Engine::Core(format, mode) => formats::evaluate(&line.fragment, line.effects, format, mode),
-        Engine::Trace(format, table) => {
-            formats::evaluate(&line.fragment, line.effects, format, TableMode::Table(table))
-        }
+        Engine::Trace(format, table) => formats::evaluate(&line.fragment, line.effects, format, table),
     }
 }
 

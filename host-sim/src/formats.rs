@@ -4,6 +4,7 @@
 use crate::convert::{self, HostNum};
 use crate::fragment::{FootprintF64, FragmentF64};
 use footprint_core::mixed::{self, Eigenvectors};
+pub use footprint_core::TableMode;
 use footprint_core::{with_effects, EffectSet};
 
 /// A number format of the core (decision 39). The names of the formats it replaced
@@ -85,38 +86,6 @@ impl Format {
     }
 }
 
-/// How r1 is found: a table of 10, 16, 32 or 64 entries, or exactly.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum TableMode {
-    /// Table of T entries.
-    Table(usize),
-    /// Exact eigenvectors.
-    Exact,
-}
-
-impl TableMode {
-    /// Every mode the binaries instantiate.
-    pub const ALL: [TableMode; 5] =
-        [TableMode::Table(10), TableMode::Table(16), TableMode::Table(32), TableMode::Table(64), TableMode::Exact];
-
-    /// Parses `10`, `16`, `32`, `64` or `exact`.
-    pub fn parse(s: &str) -> Result<TableMode, String> {
-        match s {
-            "exact" => Ok(TableMode::Exact),
-            "10" | "16" | "32" | "64" => Ok(TableMode::Table(s.parse().map_err(|_| s.to_string())?)),
-            _ => Err(format!("table must be 10, 16, 32, 64 or exact, not {s:?}")),
-        }
-    }
-
-    /// The name on the command line.
-    pub fn name(self) -> String {
-        match self {
-            TableMode::Table(t) => t.to_string(),
-            TableMode::Exact => "exact".to_string(),
-        }
-    }
-}
-
 /// The effect set a fragment calls for: curvature when it has nonzero dn/dx or dn/dy, bump
 /// and rotation when present.
 pub fn effects_of(f: &FragmentF64) -> EffectSet {
@@ -161,37 +130,6 @@ macro_rules! with_format {
     }};
 }
 
-/// Runs `$body` with `$V` bound to the eigenvector mode of the run-time [`TableMode`] `$mode`
-/// (a table size other than 16, 32, 64 means the default 10).
-#[macro_export]
-macro_rules! with_table {
-    ($mode:expr, $V:ident => $body:expr) => {{
-        use $crate::formats::TableMode;
-        match $mode {
-            TableMode::Table(16) => {
-                type $V = $crate::footprint_core::Table<16>;
-                $body
-            }
-            TableMode::Table(32) => {
-                type $V = $crate::footprint_core::Table<32>;
-                $body
-            }
-            TableMode::Table(64) => {
-                type $V = $crate::footprint_core::Table<64>;
-                $body
-            }
-            TableMode::Exact => {
-                type $V = $crate::footprint_core::Exact;
-                $body
-            }
-            TableMode::Table(_) => {
-                type $V = $crate::footprint_core::Table<10>;
-                $body
-            }
-        }
-    }};
-}
-
 /// One fragment through the pipeline of effect set `effects` (dispatched at compile time).
 pub fn run<F: HostNum, V: Eigenvectors>(f: &FragmentF64, effects: EffectSet) -> FootprintF64 {
     let (frag, flags) = convert::fragment::<F>(f);
@@ -201,5 +139,5 @@ pub fn run<F: HostNum, V: Eigenvectors>(f: &FragmentF64, effects: EffectSet) -> 
 /// Runs the core in `format` with eigenvector `mode` and effect set `effects` on one
 /// fragment, returning the footprint in f64 face units.
 pub fn evaluate(f: &FragmentF64, effects: EffectSet, format: Format, mode: TableMode) -> FootprintF64 {
-    crate::with_format!(format, F => crate::with_table!(mode, V => run::<F, V>(f, effects)))
+    crate::with_format!(format, F => footprint_core::with_table!(mode, V => run::<F, V>(f, effects)))
 }

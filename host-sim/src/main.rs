@@ -1,11 +1,14 @@
 //! The `footprint` command line: see `footprint --help`.
 
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
+use footprint_core::{EffectSet, TableMode, UnknownName};
 use footprint_sim::demo;
 use footprint_sim::eval::{self, Engine};
-use footprint_sim::formats::{Format, TableMode};
+use footprint_sim::formats::Format;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::str::FromStr;
 
 /// Antialiased environment mapping (Schilling 2001): reference, simulator and test vectors.
 #[derive(Parser)]
@@ -32,7 +35,7 @@ enum Command {
         #[arg(long, default_value = "f64", value_parser = Format::parse)]
         format: Option<Format>,
         /// Eigenvector table size (10, 16, 32, 64) or `exact`.
-        #[arg(long, default_value = "10", value_parser = TableMode::parse)]
+        #[arg(long, default_value = "10", value_parser = vocabulary(&TableMode::ALL, TableMode::name))]
         table: TableMode,
         /// Use the plain f64 reference instead of the core (exact eigenvectors).
         #[arg(long, conflicts_with_all = ["format", "table"])]
@@ -57,10 +60,10 @@ enum Command {
         /// Seed of the random fragments.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Effect set of random and hard fragments: full, aperture, or a comma list of
-        /// curvature, bump, rotation.
-        #[arg(long, default_value = "full", value_parser = footprint_sim::vectors::parse_effects)]
-        effects: footprint_core::EffectSet,
+        /// Effect set of random and hard fragments: aperture, full, or curvature, bump and
+        /// rotation joined by + (or commas), e.g. `curvature+bump`.
+        #[arg(long, default_value = "full", value_parser = named::<EffectSet>)]
+        effects: EffectSet,
         /// Add the hard cases of method.md section 3.
         #[arg(long)]
         hard: bool,
@@ -69,8 +72,8 @@ enum Command {
         #[arg(long, default_value = "fx32", value_parser = Format::parse)]
         format: Format,
         /// Eigenvector table size: 10, 16, 32, 64.
-        #[arg(long, default_value_t = 10)]
-        table: usize,
+        #[arg(long, default_value = "10", value_parser = vocabulary(&TableMode::ALL[..4], TableMode::name))]
+        table: TableMode,
         /// Fail unless every reachable flag, face and table bin has at least this many unit
         /// vectors.
         #[arg(long)]
@@ -90,7 +93,7 @@ enum Command {
         #[arg(long, value_delimiter = ',', value_parser = Format::parse)]
         format: Vec<Format>,
         /// Eigenvector tables for `core`, comma-separated: 10, 16, 32, 64, exact.
-        #[arg(long, value_delimiter = ',', value_parser = TableMode::parse)]
+        #[arg(long, value_delimiter = ',', value_parser = vocabulary(&TableMode::ALL, TableMode::name))]
         table: Vec<TableMode>,
         /// Ground-truth rays per pixel, a square (default 1024; quick 64).
         #[arg(long)]
@@ -126,10 +129,11 @@ enum Command {
         #[arg(value_parser = Format::parse)]
         format: Format,
         /// Table.
-        #[arg(value_parser = TableMode::parse)]
+        #[arg(value_parser = vocabulary(&TableMode::ALL, TableMode::name))]
         table: TableMode,
-        /// Effect set: aperture, +curvature, +bump, +rotation.
-        effects: String,
+        /// Effect set.
+        #[arg(value_parser = named::<EffectSet>)]
+        effects: EffectSet,
         /// Fragments to evaluate.
         count: usize,
     },
@@ -147,6 +151,19 @@ enum Command {
     },
 }
 
+/// Reads a name of a core vocabulary.
+fn named<T: FromStr<Err = UnknownName>>(s: &str) -> Result<T, UnknownName> {
+    s.parse()
+}
+
+/// The value parser of a closed core vocabulary: its names are clap's possible values.
+fn vocabulary<T>(all: &'static [T], name: fn(T) -> &'static str) -> impl TypedValueParser<Value = T>
+where
+    T: Copy + FromStr<Err = UnknownName> + Send + Sync + 'static,
+{
+    PossibleValuesParser::new(all.iter().map(|&v| name(v))).try_map(|s| s.parse::<T>())
+}
+
 fn fail(e: String) -> ExitCode {
     eprintln!("footprint: {e}");
     ExitCode::from(1)
@@ -159,8 +176,8 @@ fn main() -> ExitCode {
             let format = format.unwrap_or(Format::F64);
             let engine = match (reference, trace, table) {
                 (true, _, _) => Engine::Reference,
-                (_, true, TableMode::Table(t)) => Engine::Trace(format, t),
                 (_, true, TableMode::Exact) => return fail("--trace follows the RTL: a table size, not exact".into()),
+                (_, true, table) => Engine::Trace(format, table),
                 _ => Engine::Core(format, table),
             };
             let stdin = std::io::stdin().lock();
@@ -196,13 +213,10 @@ fn main() -> ExitCode {
             }
             Err(e) => fail(e),
         },
-        Command::Cost { format, table, effects, count } => match footprint_sim::accuracy::effect_set(&effects) {
-            Some(set) => {
-                footprint_sim::accuracy::cost_loop(format, table, set, count);
-                ExitCode::SUCCESS
-            }
-            None => fail(format!("unknown effect set {effects:?}")),
-        },
+        Command::Cost { format, table, effects, count } => {
+            footprint_sim::accuracy::cost_loop(format, table, effects, count);
+            ExitCode::SUCCESS
+        }
         Command::Vectors { scene, stride, random, seed, effects, hard, format, table, require_coverage, out } => {
             use footprint_sim::vectors::{self, Options, Source};
             let source = match (scene, random) {

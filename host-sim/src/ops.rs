@@ -242,14 +242,15 @@ pub fn count_ops<E: Effects, V: Eigenvectors>(f: &FragmentF64) -> Vec<StageOps> 
 
 /// The Markdown table of op counts per stage for each of `effect_sets` (name and set), on
 /// one random fragment, table 10.
-pub fn table(effect_sets: &[(&str, EffectSet)]) -> String {
+pub fn table(effect_sets: &[EffectSet]) -> String {
     use footprint_core::{with_effects, Table};
     let f = crate::corpus::random_fragments(3, 1, EffectSet::FULL)[0];
     let mut s = String::from(
         "| effects | stage | calls | multiplies | adds | quotients | square roots | log2 | normalisations |\n\
          |---|---|---|---|---|---|---|---|---|\n",
     );
-    for (name, set) in effect_sets {
+    for set in effect_sets {
+        let name = set.name();
         let mut g = f;
         if !set.curvature {
             g.dn_dx = glam::DVec3::ZERO;

@@ -8,7 +8,7 @@ use crate::geometry::{self, Hit};
 use crate::imaging::Image;
 use crate::reference;
 use crate::world::World;
-use footprint_core::{EffectSet, Face};
+use footprint_core::Face;
 use glam::DVec3;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -428,11 +428,6 @@ fn gpu_frame(world: &World) -> Vec<PixelOut> {
             PixelOut { colour: sum.map(|s| s / g.probes as f32), fp: Some(fp) }
         })
         .collect()
-}
-
-/// The effect set's names, for reports.
-pub fn effect_names(e: EffectSet) -> String {
-    e.names().collect::<Vec<_>>().join(" + ")
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 //! errors, `.npy` dumps, and the Markdown report. Every file is written whole or not at all.
 
 use crate::imaging::{self, Image};
-use crate::render::{self, Filter, Maps, Method};
+use crate::render::{Filter, Maps, Method};
 use crate::study::SceneRun;
 use crate::world::World;
 use std::fmt::Write as _;
@@ -75,7 +75,7 @@ fn section(world: &World, run: &SceneRun) -> String {
         "{w} x {h} pixels, face size {}, max anisotropy {}, effect set: **{}**; {} interior pixels measured.\n",
         world.env.face_size(),
         world.max_aniso,
-        render::effect_names(world.effects),
+        world.effects,
         run.interior.iter().filter(|i| **i).count()
     );
     let (p, f) = run.best;
@@ -167,7 +167,7 @@ pub fn headline_row(world: &World, run: &SceneRun) -> String {
     format!(
         "| {} | {} | {:.2} | {:.2} | {:.2} | {} | {} | {} |",
         world.scene.name,
-        render::effect_names(world.effects),
+        world.effects,
         point,
         gpu,
         psnr,

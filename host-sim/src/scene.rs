@@ -40,7 +40,7 @@ pub struct Scene {
     pub environment: EnvironmentSpec,
     /// An explicit effect set; by default the scene's content decides it.
     #[serde(default)]
-    pub effects: Option<EffectsSpec>,
+    pub effects: Option<footprint_core::EffectSet>,
     /// The folder of the scene file (for relative paths); set by [`load`].
     #[serde(skip)]
     pub dir: PathBuf,
@@ -267,18 +267,6 @@ pub enum EnvironmentContent {
         /// Face size of the cube.
         face_size: FaceSize,
     },
-}
-
-/// An explicit effect set.
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct EffectsSpec {
-    /// The curvature stage.
-    pub curvature: bool,
-    /// The bump stage.
-    pub bump: bool,
-    /// The rotation stage.
-    pub rotation: bool,
 }
 
 macro_rules! checked {

@@ -34,7 +34,7 @@ impl Options {
             ground_truth_spp: 1024,
             ladder: vec![1, 4, 16, 64, 256, 1024],
             formats: vec![Format::Fx32, Format::Fx16, Format::F32],
-            tables: vec![TableMode::Table(10), TableMode::Exact],
+            tables: vec![TableMode::Table10, TableMode::Exact],
             radii: vec![0.5, 0.75, 1.0],
             k3_scales: vec![0.5, 1.0, 2.0],
             methods: ["point", "gpu", "reference", "core"].map(String::from).to_vec(),
@@ -47,7 +47,7 @@ impl Options {
             ground_truth_spp: 64,
             ladder: vec![1, 4, 16, 64],
             formats: vec![Format::Fx32],
-            tables: vec![TableMode::Table(10), TableMode::Exact],
+            tables: vec![TableMode::Table10, TableMode::Exact],
             radii: vec![0.5, 0.75, 1.0],
             k3_scales: vec![1.0],
             ..Options::full()

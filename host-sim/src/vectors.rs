@@ -10,11 +10,12 @@ use crate::formats::Format;
 use crate::fragment::FragmentF64;
 use crate::imaging::write_atomic;
 use crate::{corpus, demo, hard, render};
-use footprint_core::mixed::pipeline::{self, p_frac, table_entry, Sink, Stage};
+use footprint_core::mixed::pipeline::{self, p_frac, table_entry, BumpColumns, Sink, Stage};
 use footprint_core::mixed::wide::{m_frac, t_frac};
 use footprint_core::mixed::Block;
+use footprint_core::mixed::{Eigenvectors, Num};
 use footprint_core::table::TableConstants;
-use footprint_core::{EffectSet, Effects, Exponent, Face, Flags, Table};
+use footprint_core::{EffectSet, Effects, Exact, Exponent, Face, Flags, Table, TableMode};
 use glam::{DMat3, DVec3};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -254,32 +255,14 @@ pub struct Options {
     pub hard: bool,
     /// A fixed format of the mixed pipeline.
     pub format: Format,
-    /// Eigenvector table size: 10, 16, 32 or 64.
-    pub table: usize,
+    /// Eigenvector table (the RTL has no exact mode).
+    pub table: TableMode,
     /// The effect set (random and hard fragments; a scene brings its own).
     pub effects: EffectSet,
     /// Output folder.
     pub out: PathBuf,
     /// Fail unless every reachable flag, face and table bin has this many unit vectors.
     pub require_coverage: Option<usize>,
-}
-
-/// Parses `--effects`: `full`, `aperture`, or a comma list of curvature, bump, rotation.
-pub fn parse_effects(s: &str) -> Result<EffectSet, String> {
-    if s == "full" {
-        return Ok(EffectSet::FULL);
-    }
-    let mut set = EffectSet::default();
-    for name in s.split(',').map(str::trim) {
-        match name {
-            "aperture" => {}
-            "curvature" => set.curvature = true,
-            "bump" => set.bump = true,
-            "rotation" => set.rotation = true,
-            _ => return Err(format!("unknown effect {name:?} (aperture, curvature, bump, rotation, full)")),
-        }
-    }
-    Ok(set)
 }
 
 /// One random fragment steered by `i` towards a guard, a face edge or a clamp (method.md
@@ -375,9 +358,6 @@ fn completed(mut f: FragmentF64, effects: EffectSet) -> FragmentF64 {
 
 /// Runs an export and writes it; returns a one-line summary.
 pub fn run(opts: &Options) -> Result<String, String> {
-    if !matches!(opts.table, 10 | 16 | 32 | 64) {
-        return Err(format!("--table {}: the RTL tables are 10, 16, 32 and 64", opts.table));
-    }
     let (fragments, effects, origin) = fragments(opts)?;
     let exported = export_format(&fragments, effects, opts.table, opts.format)?;
     let export = &exported.export;
@@ -446,21 +426,24 @@ struct Exported {
 }
 
 /// The one dispatch from the run-time format to its word type: vectors are raw bits, so
-/// fixed formats only.
-fn export_format(frags: &[FragmentF64], effects: EffectSet, table: usize, format: Format) -> Result<Exported, String> {
-    fn export<F: RawWord>(frags: &[FragmentF64], effects: EffectSet, table: usize) -> Result<Exported, String> {
-        let export = footprint_core::with_effects!(effects, E => match table {
-            16 => export_with::<F, E, 16>(frags),
-            32 => export_with::<F, E, 32>(frags),
-            64 => export_with::<F, E, 64>(frags),
-            _ => export_with::<F, E, 10>(frags),
-        })?;
+/// fixed formats only; the RTL has tables only.
+fn export_format(
+    frags: &[FragmentF64],
+    effects: EffectSet,
+    table: TableMode,
+    format: Format,
+) -> Result<Exported, String> {
+    fn export<F: RawWord>(frags: &[FragmentF64], effects: EffectSet, table: TableMode) -> Result<Exported, String> {
+        let export = footprint_core::with_effects!(effects, E => footprint_core::with_table!(table, V => export_with::<F, E, V>(frags)))?;
         Ok(Exported {
             export,
             word_bits: F::BITS,
             points: [m_frac::<F>(), t_frac::<F>(), p_frac::<F>()],
-            constants: table_constants_in::<F>(table),
+            constants: footprint_core::with_table!(table, V => V::constants::<F>()),
         })
+    }
+    if table == TableMode::Exact {
+        return Err("table exact: the RTL follows a table (10, 16, 32 or 64 entries)".into());
     }
     match format {
         Format::Fx64 => export::<i64>(frags, effects, table),
@@ -470,31 +453,75 @@ fn export_format(frags: &[FragmentF64], effects: EffectSet, table: usize, format
     }
 }
 
-fn export_with<F: RawWord, E: Effects, const T: usize>(frags: &[FragmentF64]) -> Result<Export, String> {
-    let mut export = Export::new(T);
+/// What the exporter reads of an eigenvector mode: the table bin of r1 and the table's
+/// constants (none for exact eigenvectors, which the RTL does not implement).
+trait Recorded: Eigenvectors {
+    /// The table's size (0: no table).
+    const ENTRIES: usize;
+    /// The table bin of the normalised pair (c - a, 2b).
+    fn bin<F: Num>(d: F, b2: F) -> Option<usize>;
+    /// The table's constants as Q62 integers and as raw words @M.
+    fn constants<F: RawWord>() -> Value;
+}
+
+impl<const T: usize> Recorded for Table<T> {
+    const ENTRIES: usize = T;
+
+    fn bin<F: Num>(d: F, b2: F) -> Option<usize> {
+        Some(table_entry::<F, T>(d, b2))
+    }
+
+    fn constants<F: RawWord>() -> Value {
+        let c = TableConstants::<T>::VALUES;
+        let raw = |q: &[i64]| q.iter().map(|x| F::constant(*x, m_frac::<F>()).raw() as i64).collect::<Vec<_>>();
+        let splits = T - 1;
+        json!({
+            "entries": T,
+            "q62": {"sin": &c.sin[..], "cos": &c.cos[..], "split_sin": &c.split_sin[..splits], "split_cos": &c.split_cos[..splits]},
+            "raw": {"sin": raw(&c.sin), "cos": raw(&c.cos), "split_sin": raw(&c.split_sin[..splits]),
+                    "split_cos": raw(&c.split_cos[..splits])},
+        })
+    }
+}
+
+impl Recorded for Exact {
+    const ENTRIES: usize = 0;
+
+    fn bin<F: Num>(_: F, _: F) -> Option<usize> {
+        None
+    }
+
+    fn constants<F: RawWord>() -> Value {
+        Value::Null
+    }
+}
+
+fn export_with<F: RawWord, E: Effects, V: Recorded>(frags: &[FragmentF64]) -> Result<Export, String> {
+    let mut export = Export::new(V::ENTRIES);
     for (i, f) in frags.iter().enumerate() {
         let (frag, conversion) = convert::fragment::<F>(f);
         if conversion.contains(Flags::SATURATED) {
             export.unrepresentable.push(format!("fragment {i}: an input saturates in {}", F::NAME));
             continue;
         }
-        fragment_vectors::<F, E, T>(&frag, &mut export).map_err(|e| format!("fragment {i}: {e}"))?;
+        fragment_vectors::<F, E, V>(&frag, &mut export).map_err(|e| format!("fragment {i}: {e}"))?;
         export.fragments += 1;
     }
     Ok(export)
 }
 
 /// The sink that turns each stage [`trace`](pipeline::trace) tells into its vector.
-struct Recorder<'a, const T: usize> {
+struct Recorder<'a, V> {
     export: &'a mut Export,
+    mode: std::marker::PhantomData<V>,
     /// The table bin of the fragment's r1 (none when isotropic or not reached).
     bin: Option<usize>,
     error: Option<String>,
 }
 
-impl<F: RawWord, const T: usize> Sink<F> for Recorder<'_, T> {
+impl<F: RawWord, V: Recorded> Sink<F> for Recorder<'_, V> {
     fn put(&mut self, stage: impl FnOnce() -> Stage<F>) {
-        let (name, v, bin) = stage_vector::<F, T>(&stage());
+        let (name, v, bin) = stage_vector::<F, V>(&stage());
         if name == "eigen" {
             self.bin = bin;
         }
@@ -505,7 +532,7 @@ impl<F: RawWord, const T: usize> Sink<F> for Recorder<'_, T> {
 }
 
 /// A stage's file name and vector (hdl-tests/INTERFACE.md), with its table bin.
-fn stage_vector<F: RawWord, const T: usize>(stage: &Stage<F>) -> (&'static str, Vector, Option<usize>) {
+fn stage_vector<F: RawWord, V: Recorded>(stage: &Stage<F>) -> (&'static str, Vector, Option<usize>) {
     let (m, p) = (m_frac::<F>(), p_frac::<F>());
     let mut v = Vector::default();
     let mut bin = None;
@@ -548,17 +575,19 @@ fn stage_vector<F: RawWord, const T: usize>(stage: &Stage<F>) -> (&'static str, 
         Stage::Transform { p: jac, x, y } => {
             v.words("p", true, jac.as_flattened(), m - 1).block("x", true, x).block("y", false, y);
         }
-        Stage::Factor { inv, inv_e, d, rho, m_e, rough, n_len, f } => {
+        Stage::Factor { inv, inv_e, d, rho, bump, f } => {
             v.word("inv", true, *inv, m - 1).exponent("inv_e", true, inv_e.get());
             v.block("d0", true, &d[0]).block("d1", true, &d[1]).block("rho", true, rho);
-            v.block("me0", true, &m_e[0]).block("me1", true, &m_e[1]).block("rough", true, rough);
-            v.word("n_len", true, *n_len, m - 1).block("f", false, f);
+            // Without bump the unit's factor stage reads zero bump columns (INTERFACE.md).
+            let c = bump.unwrap_or(BumpColumns { m_e: [Block::ZERO; 2], rough: Block::ZERO, n_len: F::ZERO });
+            v.block("me0", true, &c.m_e[0]).block("me1", true, &c.m_e[1]).block("rough", true, &c.rough);
+            v.word("n_len", true, c.n_len, m - 1).block("f", false, f);
         }
         Stage::Eigen { f, eigen, flags } => {
             v.block("f", true, f).block("k", false, &eigen.k);
             v.block("l1sq", false, &eigen.lambda1_sq).block("l2sq", false, &eigen.lambda2_sq);
             v.words("major", false, &eigen.major, m).flags(*flags);
-            bin = (!eigen.pair.is_zero()).then(|| table_entry::<F, T>(eigen.pair.m[0], eigen.pair.m[1]));
+            bin = if eigen.pair.is_zero() { None } else { V::bin(eigen.pair.m[0], eigen.pair.m[1]) };
         }
         Stage::Assembly { l1sq, l2sq, major, fs, aniso, out, flags } => {
             v.block("l1sq", true, l1sq).block("l2sq", true, l2sq).words("major", true, major, m);
@@ -571,17 +600,17 @@ fn stage_vector<F: RawWord, const T: usize>(stage: &Stage<F>) -> (&'static str, 
 }
 
 /// Every stage vector of one fragment, and its unit vector.
-fn fragment_vectors<F: RawWord, E: Effects, const T: usize>(
+fn fragment_vectors<F: RawWord, E: Effects, V: Recorded>(
     f: &pipeline::Fragment<F>,
     ex: &mut Export,
 ) -> Result<(), String> {
-    let mut rec = Recorder::<T> { export: ex, bin: None, error: None };
-    let fp = pipeline::trace::<F, E, Table<T>, _>(f, &mut rec);
+    let mut rec = Recorder::<V> { export: ex, mode: std::marker::PhantomData, bin: None, error: None };
+    let fp = pipeline::trace::<F, E, V, _>(f, &mut rec);
     let (bin, error) = (rec.bin, rec.error);
     if let Some(e) = error {
         return Err(e);
     }
-    if fp != pipeline::footprint::<F, E, Table<T>>(f) {
+    if fp != pipeline::footprint::<F, E, V>(f) {
         return Err("internal: the traced footprint differs from the untraced one".into());
     }
     let (m, p) = (m_frac::<F>(), p_frac::<F>());
@@ -641,28 +670,6 @@ fn git_revision() -> String {
         (Some(rev), Some(status)) if !status.is_empty() => format!("{rev}-dirty"),
         (Some(rev), _) => rev,
         _ => "unknown".into(),
-    }
-}
-
-/// The table's constants as Q62 integers and as raw words @M.
-fn table_constants<F: RawWord, const T: usize>() -> Value {
-    let c = TableConstants::<T>::VALUES;
-    let raw = |q: &[i64]| q.iter().map(|x| F::constant(*x, m_frac::<F>()).raw() as i64).collect::<Vec<_>>();
-    let splits = T - 1;
-    json!({
-        "entries": T,
-        "q62": {"sin": &c.sin[..], "cos": &c.cos[..], "split_sin": &c.split_sin[..splits], "split_cos": &c.split_cos[..splits]},
-        "raw": {"sin": raw(&c.sin), "cos": raw(&c.cos), "split_sin": raw(&c.split_sin[..splits]),
-                "split_cos": raw(&c.split_cos[..splits])},
-    })
-}
-
-fn table_constants_in<F: RawWord>(t: usize) -> Value {
-    match t {
-        16 => table_constants::<F, 16>(),
-        32 => table_constants::<F, 32>(),
-        64 => table_constants::<F, 64>(),
-        _ => table_constants::<F, 10>(),
     }
 }
 
@@ -730,7 +737,7 @@ fn write(exported: &Exported, opts: &Options, effects: EffectSet, origin: &Value
 /// The vectors of one fragment by stage, for `footprint eval --trace`: per stage, each
 /// vector's fields as `{"hex": raw bits, "value": decoded}` (a mantissa decoded with its
 /// block's exponent, a word at its point, an exponent or code as is).
-pub fn trace_fragment(f: &FragmentF64, effects: EffectSet, format: Format, table: usize) -> Result<Value, String> {
+pub fn trace_fragment(f: &FragmentF64, effects: EffectSet, format: Format, table: TableMode) -> Result<Value, String> {
     let frags = [completed(*f, effects)];
     let Exported { export: ex, .. } = export_format(&frags, effects, table, format)?;
     if let Some(e) = ex.unrepresentable.first() {
@@ -777,6 +784,6 @@ pub fn trace_fragment(f: &FragmentF64, effects: EffectSet, format: Format, table
         })
         .collect();
     Ok(
-        json!({"format": format.name(), "table": table, "effects": effects.names().collect::<Vec<_>>(), "stages": stages}),
+        json!({"format": format.name(), "table": table.entries(), "effects": effects.names().collect::<Vec<_>>(), "stages": stages}),
     )
 }

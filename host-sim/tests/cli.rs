@@ -168,5 +168,5 @@ fn render_dump_writes_npy_maps() {
         assert!(dir.join(format!("{method}.png")).exists());
     }
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
-    assert!(report.contains("## sphere") && report.contains("aperture + curvature"), "{report}");
+    assert!(report.contains("## sphere") && report.contains("aperture+curvature"), "{report}");
 }

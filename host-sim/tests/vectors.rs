@@ -242,7 +242,8 @@ fn same_seed_same_vectors() {
 fn bad_flags_are_errors_and_write_nothing() {
     for (name, args, code, want) in [
         ("float", &["--random", "5", "--format", "f32"][..], 1, "fixed-point"),
-        ("table", &["--random", "5", "--table", "12"][..], 1, "10, 16, 32 and 64"),
+        ("table", &["--random", "5", "--table", "12"][..], 2, "[possible values: 10, 16, 32, 64]"),
+        ("exact", &["--random", "5", "--table", "exact"][..], 2, "[possible values: 10, 16, 32, 64]"),
         ("source", &[][..], 1, "--scene, --random N or --hard"),
         ("effects", &["--random", "5", "--effects", "glitter"][..], 2, "unknown effect"),
         ("both", &["--random", "5", "--scene", "scenes/water.toml"][..], 2, "cannot be used with"),

@@ -9,6 +9,7 @@ use crate::effects::Effects;
 use crate::eigen::{Exact, Table};
 use crate::face::{Face, FaceAxes};
 use crate::flags::Flags;
+use crate::names::{lookup, spelled, UnknownName};
 use core::cmp::Ordering;
 
 /// The point of the plain outputs lod and step: `|x| < 32` (5 integer bits and a sign).
@@ -475,10 +476,12 @@ fn transform<F: Num>(p: &[[F; 3]; 2], x: &Block<F, 3>) -> Block<F, 2> {
 }
 
 /// The bump columns' inputs: J0 (dv_r/dn) e1, J0 (dv_r/dn) e2, and |n_I| (d1, d2, d3).
-struct BumpColumns<F: Num> {
-    m_e: [Block<F, 2>; 2],
-    rough: Block<F, 3>,
-    n_len: F,
+#[allow(missing_docs)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BumpColumns<F: Num> {
+    pub m_e: [Block<F, 2>; 2],
+    pub rough: Block<F, 3>,
+    pub n_len: F,
 }
 
 /// Steps 6-7: `F = [rho D | B']` with `D = (1/|r_m|) J0 dv_r`, `B'[:,0] = d1 M e1`,
@@ -827,43 +830,121 @@ pub enum Stage<F: Num> {
     Jacobian { face: Face, uv: [F; 2], a: [[F; 3]; 3], p: [[F; 3]; 2] },
     /// `transform` (with rotation).
     Transform { p: [[F; 3]; 2], x: Block<F, 3>, y: Block<F, 2> },
-    /// Steps 6-7, `factor`; without bump, `m_e`, `rough` and `n_len` are zero.
-    Factor {
-        inv: F,
-        inv_e: F::Exp,
-        d: [Block<F, 2>; 2],
-        rho: Real<F>,
-        m_e: [Block<F, 2>; 2],
-        rough: Block<F, 3>,
-        n_len: F,
-        f: Block<F, 8>,
-    },
+    /// Steps 6-7, `factor`; `bump` is none without the bump columns.
+    Factor { inv: F, inv_e: F::Exp, d: [Block<F, 2>; 2], rho: Real<F>, bump: Option<BumpColumns<F>>, f: Block<F, 8> },
     /// Steps 6-9, `eigen`.
     Eigen { f: Block<F, 8>, eigen: Eigen<F>, flags: Flags },
     /// Steps 9-10, `assembly`: fs and aniso as clamped.
     Assembly { l1sq: Real<F>, l2sq: Real<F>, major: [F; 2], fs: u32, aniso: u32, out: Assembly<F>, flags: Flags },
 }
 
-impl<F: Num> Stage<F> {
-    /// The stage's name, as `hdl-tests/INTERFACE.md` and `footprint vectors` name its file
-    /// (`frame`, `normal`, `reflect`, `derivative`, `bump_derivative`, `rotate`, `face`,
-    /// `project`, `jacobian`, `transform`, `factor`, `eigen`, `assembly`).
-    pub const fn name(&self) -> &'static str {
+/// The stages, in the order [`trace`] reaches them: the vocabulary of stage names
+/// (`hdl-tests/INTERFACE.md`, the files of `footprint vectors`, the RTL's modules).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum StageKind {
+    /// [`Stage::Frame`].
+    Frame,
+    /// [`Stage::Normal`].
+    Normal,
+    /// [`Stage::Reflect`].
+    Reflect,
+    /// [`Stage::Derivative`].
+    Derivative,
+    /// [`Stage::BumpDerivative`].
+    BumpDerivative,
+    /// [`Stage::Rotate`].
+    Rotate,
+    /// [`Stage::Face`].
+    Face,
+    /// [`Stage::Project`].
+    Project,
+    /// [`Stage::Jacobian`].
+    Jacobian,
+    /// [`Stage::Transform`].
+    Transform,
+    /// [`Stage::Factor`].
+    Factor,
+    /// [`Stage::Eigen`].
+    Eigen,
+    /// [`Stage::Assembly`].
+    Assembly,
+}
+
+impl StageKind {
+    /// Every stage, in pipeline order.
+    pub const ALL: [StageKind; 13] = [
+        StageKind::Frame,
+        StageKind::Normal,
+        StageKind::Reflect,
+        StageKind::Derivative,
+        StageKind::BumpDerivative,
+        StageKind::Rotate,
+        StageKind::Face,
+        StageKind::Project,
+        StageKind::Jacobian,
+        StageKind::Transform,
+        StageKind::Factor,
+        StageKind::Eigen,
+        StageKind::Assembly,
+    ];
+
+    /// The stage's name.
+    pub const fn name(self) -> &'static str {
         match self {
-            Stage::Frame { .. } => "frame",
-            Stage::Normal { .. } => "normal",
-            Stage::Reflect { .. } => "reflect",
-            Stage::Derivative { .. } => "derivative",
-            Stage::BumpDerivative { .. } => "bump_derivative",
-            Stage::Rotate { .. } => "rotate",
-            Stage::Face { .. } => "face",
-            Stage::Project { .. } => "project",
-            Stage::Jacobian { .. } => "jacobian",
-            Stage::Transform { .. } => "transform",
-            Stage::Factor { .. } => "factor",
-            Stage::Eigen { .. } => "eigen",
-            Stage::Assembly { .. } => "assembly",
+            StageKind::Frame => "frame",
+            StageKind::Normal => "normal",
+            StageKind::Reflect => "reflect",
+            StageKind::Derivative => "derivative",
+            StageKind::BumpDerivative => "bump_derivative",
+            StageKind::Rotate => "rotate",
+            StageKind::Face => "face",
+            StageKind::Project => "project",
+            StageKind::Jacobian => "jacobian",
+            StageKind::Transform => "transform",
+            StageKind::Factor => "factor",
+            StageKind::Eigen => "eigen",
+            StageKind::Assembly => "assembly",
         }
+    }
+}
+
+spelled!(StageKind);
+
+/// Reads a stage's [`name`](StageKind::name).
+impl core::str::FromStr for StageKind {
+    type Err = UnknownName;
+
+    fn from_str(s: &str) -> Result<StageKind, UnknownName> {
+        lookup(s, &StageKind::ALL, StageKind::name).ok_or(UnknownName {
+            what: "stage",
+            expected: "frame, normal, reflect, derivative, bump_derivative, rotate, face, project, jacobian, transform, factor, eigen or assembly",
+        })
+    }
+}
+
+impl<F: Num> Stage<F> {
+    /// Which stage this is.
+    pub const fn kind(&self) -> StageKind {
+        match self {
+            Stage::Frame { .. } => StageKind::Frame,
+            Stage::Normal { .. } => StageKind::Normal,
+            Stage::Reflect { .. } => StageKind::Reflect,
+            Stage::Derivative { .. } => StageKind::Derivative,
+            Stage::BumpDerivative { .. } => StageKind::BumpDerivative,
+            Stage::Rotate { .. } => StageKind::Rotate,
+            Stage::Face { .. } => StageKind::Face,
+            Stage::Project { .. } => StageKind::Project,
+            Stage::Jacobian { .. } => StageKind::Jacobian,
+            Stage::Transform { .. } => StageKind::Transform,
+            Stage::Factor { .. } => StageKind::Factor,
+            Stage::Eigen { .. } => StageKind::Eigen,
+            Stage::Assembly { .. } => StageKind::Assembly,
+        }
+    }
+
+    /// The stage's name ([`StageKind::name`]).
+    pub const fn name(&self) -> &'static str {
+        self.kind().name()
     }
 }
 
@@ -1024,11 +1105,7 @@ pub fn trace<F: Num, E: Effects, V: Eigenvectors, S: Sink<F>>(frag: &Fragment<F>
         _ => None,
     };
     let f = factor(&sample, &d, &frag.pixel_radius, columns.as_ref());
-    sink.put(|| {
-        let (m_e, rough, n_len) =
-            columns.as_ref().map_or(([Block::ZERO; 2], Block::ZERO, F::ZERO), |c| (c.m_e, c.rough, c.n_len));
-        Stage::Factor { inv: sample.inv, inv_e: sample.inv_e, d, rho: frag.pixel_radius, m_e, rough, n_len, f }
-    });
+    sink.put(|| Stage::Factor { inv: sample.inv, inv_e: sample.inv_e, d, rho: frag.pixel_radius, bump: columns, f });
     let before = flags;
     let eig = eigen::<F, E, V>(&f, &mut flags);
     sink.put(|| Stage::Eigen { f, eigen: eig, flags: flags.since(before) });
