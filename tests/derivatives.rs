@@ -7,10 +7,10 @@ use footprint_core::mixed::pipeline::Stage;
 use footprint_core::mixed::wide::m_frac;
 use footprint_core::mixed::Block;
 use footprint_core::{Curved, EffectSet, Exact, Exponent};
-use footprint_sim::convert::{self, HostNum};
-use footprint_sim::formats::Format;
-use footprint_sim::fragment::FragmentF64;
-use footprint_sim::reference;
+use footprint_sim::numeric::convert::{self, HostNum};
+use footprint_sim::numeric::formats::Format;
+use footprint_sim::numeric::fragment::FragmentF64;
+use footprint_sim::numeric::reference;
 use glam::DVec3;
 use proptest::prelude::*;
 
@@ -51,7 +51,7 @@ fn projection_condition(v: DVec3, n: DVec3, dv: DVec3, dn: DVec3) -> f64 {
 fn d_matches_finite_differences(format: Format) {
     // The differences themselves err by about 1e-6; the format by its documented bound,
     // times the projection's condition.
-    let Some(bounds) = footprint_sim::bounds::bounds(format) else { return };
+    let Some(bounds) = footprint_sim::numeric::bounds::bounds(format) else { return };
     let tol = (2.0 * bounds.axes_rel).max(1e-5);
     let config = config(200);
     let effects = EffectSet { curvature: true, bump: false, rotation: false };

@@ -2,9 +2,9 @@
 
 use crate::support::{self, assert_well_formed, fragment};
 use footprint_core::Flags;
-use footprint_sim::bounds::bounds;
-use footprint_sim::formats::{Format, TableMode};
-use footprint_sim::fragment::{BumpF64, FootprintF64};
+use footprint_sim::numeric::bounds::bounds;
+use footprint_sim::numeric::formats::{Format, TableMode};
+use footprint_sim::numeric::fragment::{BumpF64, FootprintF64};
 use glam::DVec3;
 
 fn has(fp: &FootprintF64, flag: Flags) -> bool {
@@ -36,7 +36,7 @@ fn backfacing(format: Format) {
     let mut g = fragment([0.0, 0.0, -1.0], [0.0, 1.0, 0.05]);
     g.bump = Some(BumpF64 { h: DVec3::X, b: [-0.3, 0.0], rough: [0.0; 3] });
     let gp = support::core(&g, format);
-    let reference = footprint_sim::reference::footprint(&g);
+    let reference = footprint_sim::numeric::reference::footprint(&g);
     assert!(Flags(reference.flags).contains(Flags::BACKFACING), "reference: {reference:?}");
     assert!(has(&gp, Flags::BACKFACING), "{gp:?}");
     assert!(!has(&support::core(&fragment([0.0, 0.3, -1.0], [0.0, 0.0, 1.0]), format), Flags::BACKFACING));
@@ -130,7 +130,7 @@ fn saturated(format: Format) {
 fn div_guard(format: Format) {
     let mut f = fragment([0.0, 0.0, -1e-300], [0.0, 0.0, 1.0]);
     f.dv_dx = DVec3::new(1e300, 0.0, 0.0);
-    let cases = footprint_sim::hard::cases().into_iter().map(|c| c.fragment);
+    let cases = footprint_sim::numeric::hard::cases().into_iter().map(|c| c.fragment);
     for f in cases.chain([f, fragment([1.0, 2.0, -3.0], [0.0; 3]), fragment([0.0; 3], [0.0, 0.0, 1.0])]) {
         for mode in TableMode::ALL {
             let fp = support::core_with(&f, format, mode);

@@ -4,11 +4,11 @@
 
 use crate::support::{self, assert_well_formed, fragment};
 use footprint_core::Flags;
-use footprint_sim::bounds::bounds;
-use footprint_sim::compare::compare;
-use footprint_sim::formats::{Format, TableMode};
-use footprint_sim::fragment::{BumpF64, FragmentF64};
-use footprint_sim::reference;
+use footprint_sim::numeric::bounds::bounds;
+use footprint_sim::numeric::compare::compare;
+use footprint_sim::numeric::formats::{Format, TableMode};
+use footprint_sim::numeric::fragment::{BumpF64, FragmentF64};
+use footprint_sim::numeric::reference;
 use glam::DVec3;
 use std::f64::consts::FRAC_1_SQRT_2;
 
@@ -218,10 +218,10 @@ fn table_angle_error(format: Format) {
     assert!(worst >= 2.0, "the sweep should meet the worst case, got {worst}");
 }
 
-/// Every fragment of the shared hard-case list (`footprint_sim::hard`, also the study's and
+/// Every fragment of the shared hard-case list (`footprint_sim::numeric::hard`, also the study's and
 /// the vectors' hard corpus) is well formed in every format and table.
 fn listed_hard_cases(format: Format) {
-    for case in footprint_sim::hard::cases() {
+    for case in footprint_sim::numeric::hard::cases() {
         for mode in TableMode::ALL {
             let fp = support::core_with(&case.fragment, format, mode);
             assert_well_formed(&fp, &case.fragment, format, case.case);

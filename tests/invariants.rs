@@ -6,9 +6,9 @@ use crate::support::{config, effect_sets, fragments};
 use footprint_core::mixed::pipeline::Stage;
 use footprint_core::mixed::{self, Block};
 use footprint_core::{Exact, Full};
-use footprint_sim::convert::{self, HostNum};
-use footprint_sim::formats::{self, Format, TableMode};
-use footprint_sim::fragment::FragmentF64;
+use footprint_sim::numeric::convert::{self, HostNum};
+use footprint_sim::numeric::formats::{self, Format, TableMode};
+use footprint_sim::numeric::fragment::FragmentF64;
 use proptest::prelude::*;
 
 /// cos of the angle between v_r and n_mod against that between -v and n_mod (eq. 4 keeps

@@ -7,9 +7,9 @@
 use crate::support::{config, fragments};
 use footprint_core::mixed::{self, Block};
 use footprint_core::{Aperture, EffectSet, Exact, Table, With};
-use footprint_sim::convert::{self, HostNum};
-use footprint_sim::formats::Format;
-use footprint_sim::fragment::FragmentF64;
+use footprint_sim::numeric::convert::{self, HostNum};
+use footprint_sim::numeric::formats::Format;
+use footprint_sim::numeric::fragment::FragmentF64;
 use proptest::prelude::*;
 
 fn neutral<F: HostNum>(f: &FragmentF64) -> bool {

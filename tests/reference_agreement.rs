@@ -1,13 +1,13 @@
 //! The core in every format against the plain f64 reference, within the documented bounds
-//! of `footprint_sim::bounds` (f64: about 1e-12 relative).
+//! of `footprint_sim::numeric::bounds` (f64: about 1e-12 relative).
 
 use crate::support::{self, assert_well_formed, effect_sets, fragments};
 use footprint_core::Flags;
-use footprint_sim::bounds::{bounds, Bounds};
-use footprint_sim::compare::compare;
-use footprint_sim::formats::Format;
-use footprint_sim::fragment::{FootprintF64, FragmentF64};
-use footprint_sim::reference;
+use footprint_sim::numeric::bounds::{bounds, Bounds};
+use footprint_sim::numeric::compare::compare;
+use footprint_sim::numeric::formats::Format;
+use footprint_sim::numeric::fragment::{FootprintF64, FragmentF64};
+use footprint_sim::numeric::reference;
 use proptest::prelude::*;
 
 /// Whether the reference sits so close to `flag`'s threshold that the format's bounds allow
@@ -99,7 +99,7 @@ fn agrees_with_reference(format: Format) {
 /// anisotropy, tiny and huge footprints, near-parallel h): outputs well formed, and within
 /// bounds where the format holds the case.
 fn hard_cases_stay_within_bounds(format: Format) {
-    for case in footprint_sim::hard::cases() {
+    for case in footprint_sim::numeric::hard::cases() {
         if let Err(e) = check(&case.fragment, format) {
             panic!("{}: {e}", case.case);
         }
@@ -132,10 +132,11 @@ fn core_issue_example(format: Format) {
 /// eigenvectors has no lod or angle error; the table of 10 errs by at most 2.5 degrees.
 #[test]
 fn study_measures_table_and_format_errors() {
-    use footprint_sim::accuracy::{accuracy, EFFECT_SETS};
-    use footprint_sim::formats::TableMode;
+    use footprint_sim::commands::accuracy::{accuracy, EFFECT_SETS};
+    use footprint_sim::numeric::formats::TableMode;
     let set = EFFECT_SETS[3];
-    let frags: Vec<_> = footprint_sim::corpus::random_fragments(9, 300, set).into_iter().map(|f| (f, set)).collect();
+    let frags: Vec<_> =
+        footprint_sim::numeric::corpus::random_fragments(9, 300, set).into_iter().map(|f| (f, set)).collect();
     let exact = accuracy(&frags, Format::F64, TableMode::Exact);
     assert!(exact.lod[0] < 1e-9 && exact.angle[1] < 1e-6 && exact.face_mismatches == 0, "{exact:?}");
     let table = accuracy(&frags, Format::F64, TableMode::Table10);

@@ -2,18 +2,18 @@
 //! can fail: the footprint method beats point sampling, the paraboloid's lod stays 0, a flat
 //! plane runs no curvature stage, the rotated cube runs the rotation stage.
 
-use footprint_sim::demo;
-use footprint_sim::render::{Filter, Method};
-use footprint_sim::study::{self, Options, SceneRun};
-use footprint_sim::world::World;
+use footprint_sim::experiment::render::{Filter, Method};
+use footprint_sim::experiment::study::{self, Options, SceneRun};
+use footprint_sim::scene::world;
+use footprint_sim::scene::world::World;
 use std::sync::OnceLock;
 
 /// Each scene's quick experiment, run once for all tests.
 fn runs() -> &'static Vec<(World, SceneRun)> {
     static RUNS: OnceLock<Vec<(World, SceneRun)>> = OnceLock::new();
     RUNS.get_or_init(|| {
-        let paths = demo::builtin_scenes().expect("scenes");
-        let worlds = demo::load_worlds(&paths, true).expect("load");
+        let paths = world::builtin_scenes().expect("scenes");
+        let worlds = world::load_worlds(&paths, true).expect("load");
         worlds
             .into_iter()
             .map(|w| {
@@ -52,7 +52,7 @@ fn footprint_beats_point_sampling() {
 /// renders; the paper's table of 10 costs at most a little.
 #[test]
 fn core_matches_reference_in_quality() {
-    use footprint_sim::formats::{Format, TableMode};
+    use footprint_sim::numeric::formats::{Format, TableMode};
     for (w, run) in runs() {
         let r = psnr(run, Method::Reference);
         let exact = psnr(run, Method::Core(Format::Fx32, TableMode::Exact));

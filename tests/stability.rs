@@ -6,11 +6,11 @@
 
 use crate::support::{self, assert_well_formed, config};
 use footprint_core::Flags;
-use footprint_sim::bounds::bounds;
-use footprint_sim::compare::compare;
-use footprint_sim::formats::{Format, TableMode};
-use footprint_sim::fragment::{BumpF64, FootprintF64, FragmentF64};
-use footprint_sim::reference;
+use footprint_sim::numeric::bounds::bounds;
+use footprint_sim::numeric::compare::compare;
+use footprint_sim::numeric::formats::{Format, TableMode};
+use footprint_sim::numeric::fragment::{BumpF64, FootprintF64, FragmentF64};
+use footprint_sim::numeric::reference;
 use glam::DVec3;
 use proptest::prelude::*;
 

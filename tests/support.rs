@@ -3,9 +3,9 @@
 use footprint_core::mixed::pipeline::{self, Sink, Stage};
 use footprint_core::mixed::{Eigenvectors, Num};
 use footprint_core::{EffectSet, Effects};
-use footprint_sim::convert::{self, HostNum};
-use footprint_sim::formats::{self, Format, TableMode};
-use footprint_sim::fragment::{BumpF64, FootprintF64, FragmentF64};
+use footprint_sim::numeric::convert::{self, HostNum};
+use footprint_sim::numeric::formats::{self, Format, TableMode};
+use footprint_sim::numeric::fragment::{BumpF64, FootprintF64, FragmentF64};
 use glam::{DMat3, DQuat, DVec3};
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
@@ -21,7 +21,7 @@ macro_rules! format_tests {
         $(mod $module { $crate::format_tests!(@one $tests $format); })*
     };
     (@one [$($test:ident),*] $format:ident) => {
-        $(#[test] fn $test() { super::$test(footprint_sim::formats::Format::$format) })*
+        $(#[test] fn $test() { super::$test(footprint_sim::numeric::formats::Format::$format) })*
     };
 }
 

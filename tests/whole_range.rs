@@ -7,9 +7,9 @@
 
 use crate::support::{config, whole_range_fragments};
 use footprint_core::Flags;
-use footprint_sim::eval::{self, Engine};
-use footprint_sim::formats::{self, Format, TableMode};
-use footprint_sim::fragment::{FootprintF64, FragmentF64};
+use footprint_sim::commands::eval::{self, Engine};
+use footprint_sim::numeric::formats::{self, Format, TableMode};
+use footprint_sim::numeric::fragment::{FootprintF64, FragmentF64};
 use glam::DVec3;
 use proptest::prelude::*;
 use serde_json::Value;

@@ -17,8 +17,8 @@
 //! so a panic is still a crash here.
 #![no_main]
 
-use footprint_sim::eval::{self, Engine};
-use footprint_sim::formats::{Format, TableMode};
+use footprint_sim::commands::eval::{self, Engine};
+use footprint_sim::numeric::formats::{Format, TableMode};
 use libfuzzer_sys::fuzz_target;
 use std::fmt::Write;
 

@@ -12,9 +12,9 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use footprint_core::mixed::{self, Eigenvectors};
 use footprint_core::{EffectSet, Full};
-use footprint_sim::accuracy::{cost_fragments, measured};
-use footprint_sim::convert::{self, HostNum};
-use footprint_sim::formats::{Format, TableMode};
+use footprint_sim::commands::accuracy::{cost_fragments, measured};
+use footprint_sim::numeric::convert::{self, HostNum};
+use footprint_sim::numeric::formats::{Format, TableMode};
 
 fn bench_one<F: HostNum, V: Eigenvectors>(c: &mut Criterion, name: &str) {
     let frags: Vec<mixed::Fragment<F>> =

@@ -4,10 +4,10 @@
 //! Fragments where the reference's face differs (ties at an edge) are counted, not dropped.
 
 use footprint_core::EffectSet;
-use footprint_sim::compare::{compare, quantile};
-use footprint_sim::corpus::random_fragments;
-use footprint_sim::formats::{self, Format, TableMode};
-use footprint_sim::reference;
+use footprint_sim::numeric::compare::{compare, quantile};
+use footprint_sim::numeric::corpus::random_fragments;
+use footprint_sim::numeric::formats::{self, Format, TableMode};
+use footprint_sim::numeric::reference;
 
 fn main() {
     let mut args = std::env::args().skip(1);

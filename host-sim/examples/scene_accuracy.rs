@@ -2,8 +2,8 @@
 //! built-in scene, each scene's own effect set), at table 10 and exact:
 //! `cargo run --release -p footprint-sim --example scene_accuracy`.
 
-use footprint_sim::accuracy::{accuracy, corpus};
-use footprint_sim::formats::{Format, TableMode};
+use footprint_sim::commands::accuracy::{accuracy, corpus};
+use footprint_sim::numeric::formats::{Format, TableMode};
 
 fn main() -> Result<(), String> {
     let c = corpus(2026, 0, 13)?;

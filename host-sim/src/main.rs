@@ -3,9 +3,10 @@
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
 use footprint_core::{EffectSet, TableMode, UnknownName};
-use footprint_sim::demo;
-use footprint_sim::eval::{self, Engine};
-use footprint_sim::formats::Format;
+use footprint_sim::commands::eval::{self, Engine};
+use footprint_sim::experiment::demo;
+use footprint_sim::numeric::formats::Format;
+use footprint_sim::scene::world;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::str::FromStr;
@@ -195,7 +196,7 @@ fn main() -> ExitCode {
         Command::Render { scene, method, format, table, spp, dump, quick, out } => {
             let command = std::env::args().collect::<Vec<_>>().join(" ");
             let result = demo::render_options(quick, method, format, table, spp)
-                .and_then(|opts| demo::load_worlds(&[scene], quick).map(|w| (opts, w)))
+                .and_then(|opts| world::load_worlds(&[scene], quick).map(|w| (opts, w)))
                 .and_then(|(opts, worlds)| demo::run(&worlds, &opts, &out, dump, &command));
             match result {
                 Ok(()) => {
@@ -205,7 +206,7 @@ fn main() -> ExitCode {
                 Err(e) => fail(e),
             }
         }
-        Command::Accuracy { quick, out } => match footprint_sim::accuracy::run(quick, &out) {
+        Command::Accuracy { quick, out } => match footprint_sim::commands::accuracy::run(quick, &out) {
             Ok(md) => {
                 println!("{md}");
                 println!("wrote {}", out.join("accuracy.md").display());
@@ -214,11 +215,11 @@ fn main() -> ExitCode {
             Err(e) => fail(e),
         },
         Command::Cost { format, table, effects, count } => {
-            footprint_sim::accuracy::cost_loop(format, table, effects, count);
+            footprint_sim::commands::accuracy::cost_loop(format, table, effects, count);
             ExitCode::SUCCESS
         }
         Command::Vectors { scene, stride, random, seed, effects, hard, format, table, require_coverage, out } => {
-            use footprint_sim::vectors::{self, Options, Source};
+            use footprint_sim::commands::vectors::{self, Options, Source};
             let source = match (scene, random) {
                 (Some(path), _) => Source::Scene { path, stride },
                 (None, Some(count)) => Source::Random { count, seed },
@@ -236,10 +237,13 @@ fn main() -> ExitCode {
         }
         Command::Demo { out, quick, dump } => {
             let command = std::env::args().collect::<Vec<_>>().join(" ");
-            let opts =
-                if quick { footprint_sim::study::Options::quick() } else { footprint_sim::study::Options::full() };
-            let result = demo::builtin_scenes()
-                .and_then(|paths| demo::load_worlds(&paths, quick))
+            let opts = if quick {
+                footprint_sim::experiment::study::Options::quick()
+            } else {
+                footprint_sim::experiment::study::Options::full()
+            };
+            let result = world::builtin_scenes()
+                .and_then(|paths| world::load_worlds(&paths, quick))
                 .and_then(|worlds| demo::run(&worlds, &opts, &out, dump, &command));
             match result {
                 Ok(()) => {

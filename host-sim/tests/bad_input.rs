@@ -5,7 +5,7 @@
 
 mod common;
 
-use footprint_sim::formats::Format;
+use footprint_sim::numeric::formats::Format;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -1,7 +1,7 @@
 //! `footprint eval` end to end: the binary on stdin, as users run it.
 
-use footprint_sim::bounds::bounds;
-use footprint_sim::formats::Format;
+use footprint_sim::numeric::bounds::bounds;
+use footprint_sim::numeric::formats::Format;
 use serde_json::Value;
 mod common;
 

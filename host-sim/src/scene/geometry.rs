@@ -860,7 +860,7 @@ pub fn load_obj(path: impl AsRef<Path>) -> Result<Mesh, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::reference::{reflect, reflected_derivative};
+    use crate::numeric::reference::{reflect, reflected_derivative};
 
     fn camera(eye: DVec3, target: DVec3) -> Camera {
         Camera::look_at(32, 24, 40.0, eye, target, DVec3::Y).unwrap()

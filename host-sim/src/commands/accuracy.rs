@@ -3,15 +3,14 @@
 //! f64 reference, and the cost of each configuration in instructions per fragment
 //! (callgrind, repeatable) — written as CSV, a Markdown table and a Pareto plot (SVG).
 
-use crate::compare::{compare, quantile};
-use crate::convert::{self, HostNum};
-use crate::corpus;
-use crate::demo;
-use crate::formats::{Format, TableMode};
-use crate::fragment::{FootprintF64, FragmentF64};
-use crate::hard;
-use crate::reference;
-use crate::render::{self, Params};
+use crate::numeric::compare::{compare, quantile};
+use crate::numeric::convert::{self, HostNum};
+use crate::numeric::corpus;
+use crate::numeric::formats::{Format, TableMode};
+use crate::numeric::fragment::{FootprintF64, FragmentF64};
+use crate::numeric::hard;
+use crate::numeric::reference;
+use crate::scene::world::{self, Params};
 use footprint_core::mixed::{self, Eigenvectors, Num};
 use footprint_core::{with_effects, EffectSet, Effects, Flags};
 use std::fmt::Write as _;
@@ -42,18 +41,14 @@ pub fn corpus(seed: u64, count: usize, stride: usize) -> Result<Corpus, String> 
     let mut synthetic = Vec::new();
     for (i, set) in EFFECT_SETS.iter().enumerate() {
         let mut frags = corpus::random_fragments(seed + i as u64, count, *set);
-        frags.extend(hard::cases().into_iter().map(|c| c.fragment).filter(|f| crate::formats::effects_of(f) == *set));
+        frags.extend(
+            hard::cases().into_iter().map(|c| c.fragment).filter(|f| crate::numeric::formats::effects_of(f) == *set),
+        );
         synthetic.push(frags);
     }
     let mut scenes = Vec::new();
-    for world in demo::load_worlds(&demo::builtin_scenes()?, true)? {
-        let (w, h) = (world.camera.width, world.camera.height);
-        for i in (0..(w * h) as usize).step_by(stride.max(1)) {
-            let (x, y) = (i as u32 % w, i as u32 / w);
-            if let Some((f, _)) = render::fragment(&world, x, y, &Params::default()) {
-                scenes.push((f, world.effects));
-            }
-        }
+    for world in world::load_worlds(&world::builtin_scenes()?, true)? {
+        scenes.extend(world.fragments(stride, &Params::default()).into_iter().map(|f| (f, world.effects)));
     }
     Ok(Corpus { synthetic, scenes })
 }
@@ -84,7 +79,7 @@ pub struct Accuracy {
 
 /// The accuracy of `format` and `mode` on `frags` (each with its effect set).
 pub fn accuracy(frags: &[(FragmentF64, EffectSet)], format: Format, mode: TableMode) -> Accuracy {
-    accuracy_of(frags, |f, e| crate::formats::evaluate(f, e, format, mode))
+    accuracy_of(frags, |f, e| crate::numeric::formats::evaluate(f, e, format, mode))
 }
 
 /// The accuracy of `eval` (a fragment and its effect set to a footprint) on `frags`.
@@ -319,7 +314,7 @@ pub fn measured<F: Num, E: Effects, V: Eigenvectors>(frags: &[mixed::Fragment<F>
 const NULL: &str = "/dev/null";
 
 /// Callgrind's `--toggle-collect` pattern naming [`measured`].
-const MEASURED: &str = "footprint_sim::accuracy::measured*";
+const MEASURED: &str = "footprint_sim::commands::accuracy::measured*";
 
 /// The binary whose `footprint cost` loop is measured, and how it was built.
 pub struct CostBuild {
@@ -576,7 +571,7 @@ pub fn run(quick: bool, out: &Path) -> Result<String, String> {
     let _ = writeln!(
         md,
         "### Operations per stage (one fragment, table 10)\n\n{OPS_NOTE}\n\n{}",
-        crate::ops::table(&EFFECT_SETS)
+        crate::numeric::ops::table(&EFFECT_SETS)
     );
     crate::imaging::write_atomic(&out.join("accuracy.csv"), csv(&rows).as_bytes())?;
     crate::imaging::write_atomic(&out.join("accuracy.md"), md.as_bytes())?;

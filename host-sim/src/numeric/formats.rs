@@ -1,8 +1,8 @@
 //! The formats and eigenvector modes the binaries instantiate, and the one dispatch from
 //! run-time choices to the monomorphised core pipeline.
 
-use crate::convert::{self, HostNum};
-use crate::fragment::{FootprintF64, FragmentF64};
+use crate::numeric::convert::{self, HostNum};
+use crate::numeric::fragment::{FootprintF64, FragmentF64};
 use footprint_core::mixed::{self, Eigenvectors};
 pub use footprint_core::TableMode;
 use footprint_core::{with_effects, EffectSet};
@@ -100,7 +100,7 @@ pub fn effects_of(f: &FragmentF64) -> EffectSet {
 #[macro_export]
 macro_rules! with_format {
     ($format:expr, $F:ident => $body:expr) => {{
-        use $crate::formats::Format;
+        use $crate::numeric::formats::Format;
         match $format {
             Format::F64 => {
                 type $F = f64;

@@ -1,7 +1,7 @@
 //! The hard cases of method.md section 3 as a fixed, named list of fragments (for the
 //! accuracy study and test vectors; the property tests in `tests/` explore around them).
 
-use crate::fragment::{BumpF64, FragmentF64};
+use crate::numeric::fragment::{BumpF64, FragmentF64};
 use glam::{DMat3, DVec3};
 
 /// One hard-case fragment with the name of its case.

@@ -1,36 +1,13 @@
 //! `footprint render` and `footprint demo`: load and check every scene first, then run
 //! each scene's experiment with a progress bar and write the images and one report.
 
-use crate::formats::{Format, TableMode};
+use crate::experiment::report;
+use crate::experiment::study::{self, Options};
 use crate::imaging;
-use crate::report;
-use crate::scene;
-use crate::study::{self, Options};
-use crate::world::{self, World};
+use crate::numeric::formats::{Format, TableMode};
+use crate::scene::world::World;
 use indicatif::{ProgressBar, ProgressStyle};
-use std::path::{Path, PathBuf};
-
-/// The built-in scenes' folder.
-pub fn scenes_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
-}
-
-/// The built-in scene files, sorted by name.
-pub fn builtin_scenes() -> Result<Vec<PathBuf>, String> {
-    let dir = scenes_dir();
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .map_err(|e| format!("{}: {e}", dir.display()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    files.sort();
-    Ok(files)
-}
-
-/// Loads and builds every scene before anything renders: one bad file stops the run.
-pub fn load_worlds(paths: &[PathBuf], quick: bool) -> Result<Vec<World>, String> {
-    paths.iter().map(|p| world::build(scene::load(p)?, if quick { 4 } else { 1 })).collect()
-}
+use std::path::Path;
 
 /// Runs `worlds` with `opts` and writes `out/report.md` and each scene's images.
 pub fn run(worlds: &[World], opts: &Options, out: &Path, dump: bool, command: &str) -> Result<(), String> {

@@ -2,7 +2,7 @@
 //! real scenes (a camera with a focal distance of hundreds of pixels, surfaces facing it,
 //! curvature, bumps and rotations of realistic size).
 
-use crate::fragment::{BumpF64, FragmentF64};
+use crate::numeric::fragment::{BumpF64, FragmentF64};
 use footprint_core::EffectSet;
 use glam::{DMat3, DQuat, DVec3};
 use rand::{Rng, SeedableRng};

@@ -5,11 +5,12 @@
 //! [`footprint_core::mixed::pipeline::trace`] passes it and gets back, and the traced
 //! footprint must equal the untraced one.
 
-use crate::convert::{self, HostNum};
-use crate::formats::Format;
-use crate::fragment::FragmentF64;
 use crate::imaging::write_atomic;
-use crate::{corpus, demo, hard, render};
+use crate::numeric::convert::{self, HostNum};
+use crate::numeric::formats::Format;
+use crate::numeric::fragment::FragmentF64;
+use crate::numeric::{corpus, hard};
+use crate::scene::world::{self, Params};
 use footprint_core::mixed::pipeline::{self, p_frac, table_entry, BumpColumns, Sink, Stage};
 use footprint_core::mixed::wide::{m_frac, t_frac};
 use footprint_core::mixed::Block;
@@ -351,7 +352,7 @@ fn completed(mut f: FragmentF64, effects: EffectSet) -> FragmentF64 {
         f.rotation = Some(DMat3::IDENTITY);
     }
     if effects.bump && f.bump.is_none() {
-        f.bump = Some(crate::fragment::BumpF64 { h: DVec3::X, b: [0.0; 2], rough: [0.0; 3] });
+        f.bump = Some(crate::numeric::fragment::BumpF64 { h: DVec3::X, b: [0.0; 2], rough: [0.0; 3] });
     }
     f
 }
@@ -387,14 +388,8 @@ fn fragments(opts: &Options) -> Result<(Vec<FragmentF64>, EffectSet, Value), Str
             (opts.effects, json!({"random": count, "seed": seed, "scene": Value::Null}))
         }
         Source::Scene { path, stride } => {
-            let world = demo::load_worlds(std::slice::from_ref(path), false)?.remove(0);
-            let (w, h) = (world.camera.width, world.camera.height);
-            for i in (0..(w * h) as usize).step_by((*stride).max(1)) {
-                let (x, y) = (i as u32 % w, i as u32 / w);
-                if let Some((f, _)) = render::fragment(&world, x, y, &render::Params::default()) {
-                    out.push(f);
-                }
-            }
+            let world = world::load_worlds(std::slice::from_ref(path), false)?.remove(0);
+            out.extend(world.fragments(*stride, &Params::default()));
             (
                 world.effects,
                 json!({"random": 0, "seed": Value::Null, "scene": path.display().to_string(), "stride": stride}),

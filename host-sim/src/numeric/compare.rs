@@ -1,6 +1,6 @@
 //! Error of one footprint against the f64 reference, in the measures the reports use.
 
-use crate::fragment::FootprintF64;
+use crate::numeric::fragment::FootprintF64;
 
 /// How far a footprint is from the reference's.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

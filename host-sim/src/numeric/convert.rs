@@ -7,7 +7,7 @@
 //! changes nothing but what the format can hold. So any magnitude an f64 holds is accepted;
 //! what a format cannot hold saturates and raises `saturated`.
 
-use crate::fragment::{FootprintF64, FragmentF64};
+use crate::numeric::fragment::{FootprintF64, FragmentF64};
 use footprint_core::mixed::pipeline::p_frac;
 use footprint_core::mixed::wide::m_frac;
 use footprint_core::mixed::{self, Block, Num};

@@ -1,13 +1,17 @@
 //! A scene made ready to render: camera, shape, bump map, cube map, rotation and the effect
 //! set the scene calls for. Every file is loaded and checked here, before any pixel.
 
-use crate::bump::{self, BumpMap, BumpSource};
-use crate::envmap::{CubeMap, Pattern};
-use crate::geometry::{self, Camera, Shape};
 use crate::imaging::ToneMap;
-use crate::scene::{BumpSourceSpec, EnvironmentContent, ObjectSpec, Scene};
+use crate::numeric::fragment::FragmentF64;
+use crate::scene::bump::{self, BumpMap, BumpSource};
+use crate::scene::envmap::{CubeMap, Pattern};
+use crate::scene::file;
+use crate::scene::file::{BumpSourceSpec, EnvironmentContent, ObjectSpec, Scene};
+use crate::scene::geometry::Hit;
+use crate::scene::geometry::{self, Camera, Shape};
 use footprint_core::EffectSet;
 use glam::{DMat3, DVec3};
+use std::path::{Path, PathBuf};
 
 /// Everything a frame needs.
 pub struct World {
@@ -136,4 +140,80 @@ pub fn build(scene: Scene, downscale: u32) -> Result<World, String> {
         None => EffectSet { curvature: curved, bump: bump.is_some(), rotation: rotation.is_some() },
     };
     Ok(World { max_aniso: scene.environment.max_aniso.0, scene, camera, shape, bump, env, rotation, effects, tone_map })
+}
+
+/// Parameters of Schilling's method that the study varies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    /// Pixel radius rho (K12 = rho^2 D D^T).
+    pub pixel_radius: f64,
+    /// Scale on K3's 1-sigma weight (bump scenes).
+    pub k3_scale: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params { pixel_radius: 1.0, k3_scale: 1.0 }
+    }
+}
+
+impl World {
+    /// The fragment of pixel (px, py): view ray, normal and their pixel derivatives, the bump,
+    /// the rotation: each only when the effect set has it.
+    pub fn fragment(&self, px: u32, py: u32, params: &Params) -> Option<(FragmentF64, Hit)> {
+        let cam = &self.camera;
+        let v = cam.view(px as f64 + 0.5, py as f64 + 0.5);
+        let hit = geometry::intersect(&self.shape, cam.eye, v)?;
+        let mut f = FragmentF64::new(v, hit.normal);
+        f.dv_dx = cam.right;
+        f.dv_dy = cam.up;
+        let d = geometry::pixel_derivatives(&self.shape, &hit, cam, v, cam.right, cam.up);
+        if self.effects.curvature {
+            f.dn_dx = d.dn_dx;
+            f.dn_dy = d.dn_dy;
+        }
+        if self.effects.bump {
+            if let Some(b) = &self.bump {
+                f.bump = Some(b.fragment_bump(&hit, d.dp_dx, d.dp_dy, params.k3_scale));
+            }
+        }
+        if self.effects.rotation {
+            f.rotation = self.rotation;
+        }
+        f.face_size = self.env.face_size();
+        f.max_aniso = self.max_aniso;
+        f.pixel_radius = params.pixel_radius;
+        Some((f, hit))
+    }
+
+    /// The fragments of every `stride`-th pixel (row-major) that hits the object.
+    pub fn fragments(&self, stride: usize, params: &Params) -> Vec<FragmentF64> {
+        let (w, h) = (self.camera.width, self.camera.height);
+        (0..(w * h) as usize)
+            .step_by(stride.max(1))
+            .filter_map(|i| self.fragment(i as u32 % w, i as u32 / w, params).map(|(f, _)| f))
+            .collect()
+    }
+}
+
+/// The built-in scenes' folder.
+pub fn scenes_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
+}
+
+/// The built-in scene files, sorted by name.
+pub fn builtin_scenes() -> Result<Vec<PathBuf>, String> {
+    let dir = scenes_dir();
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+/// Loads and builds every scene before anything renders: one bad file stops the run.
+pub fn load_worlds(paths: &[PathBuf], quick: bool) -> Result<Vec<World>, String> {
+    paths.iter().map(|p| build(file::load(p)?, if quick { 4 } else { 1 })).collect()
 }

@@ -1,10 +1,10 @@
 //! Writing a run: PNGs per method, difference images, lod maps, heat maps of the core's
 //! errors, `.npy` dumps, and the Markdown report. Every file is written whole or not at all.
 
+use crate::experiment::render::{Filter, Maps, Method};
+use crate::experiment::study::SceneRun;
 use crate::imaging::{self, Image};
-use crate::render::{Filter, Maps, Method};
-use crate::study::SceneRun;
-use crate::world::World;
+use crate::scene::world::World;
 use std::fmt::Write as _;
 use std::path::Path;
 

@@ -4,7 +4,7 @@
 //! and a [`Sink`] given to [`trace`] gives each stage the operations made since the stage
 //! before it. Exponent changes, shifts, comparisons and conversions are not counted.
 
-use crate::fragment::FragmentF64;
+use crate::numeric::fragment::FragmentF64;
 use footprint_core::mixed::num::TableIn;
 use footprint_core::mixed::pipeline::{trace, Eigenvectors, Sink, Stage};
 use footprint_core::mixed::{Block, Fragment, Num};
@@ -208,7 +208,7 @@ fn counted_block<const N: usize>(b: Block<f64, N>) -> Block<Counted, N> {
 
 /// `f` as the f64 pipeline sees it, in [`Counted`].
 fn counted_fragment(f: &FragmentF64) -> Fragment<Counted> {
-    let (g, _) = crate::convert::fragment::<f64>(f);
+    let (g, _) = crate::numeric::convert::fragment::<f64>(f);
     Fragment {
         v: counted_block(g.v),
         dv_dx: counted_block(g.dv_dx),
@@ -244,7 +244,7 @@ pub fn count_ops<E: Effects, V: Eigenvectors>(f: &FragmentF64) -> Vec<StageOps> 
 /// one random fragment, table 10.
 pub fn table(effect_sets: &[EffectSet]) -> String {
     use footprint_core::{with_effects, Table};
-    let f = crate::corpus::random_fragments(3, 1, EffectSet::FULL)[0];
+    let f = crate::numeric::corpus::random_fragments(3, 1, EffectSet::FULL)[0];
     let mut s = String::from(
         "| effects | stage | calls | multiplies | adds | quotients | square roots | log2 | normalisations |\n\
          |---|---|---|---|---|---|---|---|---|\n",
@@ -276,7 +276,7 @@ pub fn table(effect_sets: &[EffectSet]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::corpus::random_fragments;
+    use crate::numeric::corpus::random_fragments;
     use footprint_core::mixed::footprint;
     use footprint_core::{Aperture, Exact, Full, Table};
 
@@ -347,7 +347,7 @@ mod tests {
     #[test]
     fn counted_is_f64() {
         for f in random_fragments(13, 50, EffectSet::FULL) {
-            let g = crate::convert::fragment::<f64>(&f).0;
+            let g = crate::numeric::convert::fragment::<f64>(&f).0;
             let c = footprint::<Counted, Full, Table<10>>(&counted_fragment(&f));
             let d = footprint::<f64, Full, Table<10>>(&g);
             let plain = |x: [Counted; 2]| x.map(|v| v.0);

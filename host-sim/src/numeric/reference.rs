@@ -2,7 +2,7 @@
 //! equations with glam and independent of the generic `footprint-core` pipeline. Eigenvectors
 //! are exact (step 9 "Exact mode"); uv, K and the axes are in face units.
 
-use crate::fragment::{FootprintF64, FragmentF64};
+use crate::numeric::fragment::{FootprintF64, FragmentF64};
 use footprint_core::Flags;
 use glam::{DMat2, DVec2, DVec3};
 
@@ -303,7 +303,7 @@ pub fn probes(fp: &FootprintF64) -> Vec<(u8, [f64; 2])> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fragment::BumpF64;
+    use crate::numeric::fragment::BumpF64;
     use glam::DMat3;
 
     fn close(x: f64, y: f64, rel: f64) -> bool {

@@ -5,9 +5,9 @@
 //! hold where the face agrees with the reference's (a tie at an edge may pick the other
 //! face) and no `saturated` flag is raised.
 
-use crate::formats::Format;
+use crate::numeric::formats::Format;
 
-/// Bounds on the measures of [`crate::compare::Errors`].
+/// Bounds on the measures of [`crate::numeric::compare::Errors`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bounds {
     /// K, relative (Frobenius).

@@ -18,9 +18,9 @@
 //! reports such a panic as a crash. Only an I/O error (reading the input, writing the
 //! output) ends the stream. [`run`] returns how many lines failed (`eval` then exits 1).
 
-use crate::formats::{self, Format, TableMode};
-use crate::fragment::{BumpF64, FootprintF64, FragmentF64};
-use crate::reference;
+use crate::numeric::formats::{self, Format, TableMode};
+use crate::numeric::fragment::{BumpF64, FootprintF64, FragmentF64};
+use crate::numeric::reference;
 use footprint_core::{Face, Flags};
 use glam::{DMat3, DVec3};
 use serde::Deserialize;
@@ -190,7 +190,9 @@ pub fn checked_output(fp: &FootprintF64, engine: Engine) -> Result<serde_json::V
 pub fn answer(line: &str, engine: Engine) -> Result<serde_json::Value, String> {
     let parsed = parse_line(line)?;
     match engine {
-        Engine::Trace(format, table) => crate::vectors::trace_fragment(&parsed.fragment, parsed.effects, format, table),
+        Engine::Trace(format, table) => {
+            crate::commands::vectors::trace_fragment(&parsed.fragment, parsed.effects, format, table)
+        }
         _ => checked_output(&evaluate(&parsed, engine), engine),
     }
 }

@@ -1,11 +1,12 @@
 //! One scene's experiment: ground truth, the pixel-radius study, every method side by side,
 //! the core's footprint errors against the f64 reference, and the supersampling ladder.
 
-use crate::compare::quantile;
-use crate::formats::{Format, TableMode};
+use crate::experiment::render::{self, Filter, Frame, Maps, Method};
 use crate::imaging::{self, Image};
-use crate::render::{self, Filter, Frame, Maps, Method, Params};
-use crate::world::World;
+use crate::numeric::compare::quantile;
+use crate::numeric::formats::{Format, TableMode};
+use crate::scene::world::Params;
+use crate::scene::world::World;
 use footprint_core::Flags;
 
 /// How much work a run does.

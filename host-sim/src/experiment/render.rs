@@ -2,12 +2,12 @@
 //! the GPU-style peer, Schilling's method (f64 reference or the core in a format), and
 //! ground truth by massive supersampling.
 
-use crate::formats::{self, Format, TableMode};
-use crate::fragment::{FootprintF64, FragmentF64};
-use crate::geometry::{self, Hit};
 use crate::imaging::Image;
-use crate::reference;
-use crate::world::World;
+use crate::numeric::formats::{self, Format, TableMode};
+use crate::numeric::fragment::FootprintF64;
+use crate::numeric::reference;
+use crate::scene::geometry::{self, Hit};
+use crate::scene::world::{Params, World};
 use footprint_core::Face;
 use glam::DVec3;
 use rand::{Rng, SeedableRng};
@@ -62,21 +62,6 @@ impl Method {
     }
 }
 
-/// Parameters of Schilling's method that the study varies.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Params {
-    /// Pixel radius rho (K12 = rho^2 D D^T).
-    pub pixel_radius: f64,
-    /// Scale on K3's 1-sigma weight (bump scenes).
-    pub k3_scale: f64,
-}
-
-impl Default for Params {
-    fn default() -> Self {
-        Params { pixel_radius: 1.0, k3_scale: 1.0 }
-    }
-}
-
 /// Per-pixel footprint maps of a Schilling or GPU frame (row 0 at the top; NaN or 0 where
 /// the pixel misses the object).
 #[derive(Clone, Debug, Default)]
@@ -124,34 +109,6 @@ fn reflected(v: DVec3, n: DVec3) -> DVec3 {
 /// The ray in the cube's frame.
 fn to_cube(world: &World, r: DVec3) -> DVec3 {
     world.rotation.map_or(r, |a| a * r)
-}
-
-/// The fragment of pixel (px, py): view ray, normal and their pixel derivatives, the bump,
-/// the rotation: each only when the effect set has it.
-pub fn fragment(world: &World, px: u32, py: u32, params: &Params) -> Option<(FragmentF64, Hit)> {
-    let cam = &world.camera;
-    let v = cam.view(px as f64 + 0.5, py as f64 + 0.5);
-    let hit = geometry::intersect(&world.shape, cam.eye, v)?;
-    let mut f = FragmentF64::new(v, hit.normal);
-    f.dv_dx = cam.right;
-    f.dv_dy = cam.up;
-    let d = geometry::pixel_derivatives(&world.shape, &hit, cam, v, cam.right, cam.up);
-    if world.effects.curvature {
-        f.dn_dx = d.dn_dx;
-        f.dn_dy = d.dn_dy;
-    }
-    if world.effects.bump {
-        if let Some(b) = &world.bump {
-            f.bump = Some(b.fragment_bump(&hit, d.dp_dx, d.dp_dy, params.k3_scale));
-        }
-    }
-    if world.effects.rotation {
-        f.rotation = world.rotation;
-    }
-    f.face_size = world.env.face_size();
-    f.max_aniso = world.max_aniso;
-    f.pixel_radius = params.pixel_radius;
-    Some((f, hit))
 }
 
 /// The colour of a footprint: the mean of its N trilinear probes.
@@ -245,7 +202,7 @@ fn maps(world: &World, outs: &[PixelOut]) -> Maps {
 }
 
 fn footprint_pixel(world: &World, x: u32, y: u32, params: &Params, core: Option<(Format, TableMode)>) -> PixelOut {
-    let Some((f, _)) = fragment(world, x, y, params) else {
+    let Some((f, _)) = world.fragment(x, y, params) else {
         return PixelOut { colour: BACKGROUND, fp: None };
     };
     let fp = match core {
@@ -361,7 +318,7 @@ fn gpu_frame(world: &World) -> Vec<PixelOut> {
     let (w, h) = (world.camera.width, world.camera.height);
     let params = Params::default();
     let rays: Vec<Option<DVec3>> = per_pixel(world, |x, y| {
-        fragment(world, x, y, &params).map(|(f, _)| {
+        world.fragment(x, y, &params).map(|(f, _)| {
             let n = match (&f.bump, world.effects.bump) {
                 (Some(b), true) => {
                     let (e1, e2, _) = reference::local_frame(f.n, b.h);
