@@ -57,12 +57,12 @@ pub fn write_scene(world: &World, run: &SceneRun, dir: &Path, dump: bool) -> Res
 
 fn write_maps(dir: &Path, method: &str, m: &Maps, w: u32, h: u32) -> Result<(), String> {
     let (rows, cols) = (h as usize, w as usize);
-    imaging::write_npy_f32(&dir.join(format!("{method}-lod.npy")), rows, cols, &m.lod)?;
-    imaging::write_npy_f32(&dir.join(format!("{method}-lambda1.npy")), rows, cols, &m.lambda1)?;
-    imaging::write_npy_f32(&dir.join(format!("{method}-lambda2.npy")), rows, cols, &m.lambda2)?;
-    imaging::write_npy_u8(&dir.join(format!("{method}-face.npy")), rows, cols, &m.face)?;
-    imaging::write_npy_f32(&dir.join(format!("{method}-angle.npy")), rows, cols, &m.angle)?;
-    imaging::write_npy_i32(&dir.join(format!("{method}-probes.npy")), rows, cols, &m.probes)
+    imaging::write_npy(&dir.join(format!("{method}-lod.npy")), rows, cols, &m.lod)?;
+    imaging::write_npy(&dir.join(format!("{method}-lambda1.npy")), rows, cols, &m.lambda1)?;
+    imaging::write_npy(&dir.join(format!("{method}-lambda2.npy")), rows, cols, &m.lambda2)?;
+    imaging::write_npy(&dir.join(format!("{method}-face.npy")), rows, cols, &m.face)?;
+    imaging::write_npy(&dir.join(format!("{method}-angle.npy")), rows, cols, &m.angle)?;
+    imaging::write_npy(&dir.join(format!("{method}-probes.npy")), rows, cols, &m.probes)
 }
 
 fn section(world: &World, run: &SceneRun) -> String {
