@@ -25,14 +25,28 @@ macro_rules! format_tests {
     };
 }
 
-/// A proptest configuration of `cases` cases whose failures are saved beside the test's
-/// source (`tests/NAME.proptest-regressions`, committed) and replayed first: the crate root
-/// is `tests.rs`, so the default's search for lib.rs would only warn and fall back to this.
+/// A proptest configuration of `cases` cases (times [`soak_factor`]) whose failures are saved
+/// beside the test's source (`tests/NAME.proptest-regressions`, committed) and replayed
+/// first: the crate root is `tests.rs`, so the default's search for lib.rs would only warn
+/// and fall back to this.
 pub fn config(cases: u32) -> ProptestConfig {
     ProptestConfig {
-        cases,
+        cases: cases.saturating_mul(soak_factor()),
         failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("proptest-regressions"))),
         ..ProptestConfig::default()
+    }
+}
+
+/// How many times its cases each property test runs: `FOOTPRINT_SOAK_FACTOR` (set by `cargo
+/// xtask soak --factor N`), 1 when unset. core/tests/intmath.rs reads it the same way.
+pub fn soak_factor() -> u32 {
+    match std::env::var("FOOTPRINT_SOAK_FACTOR") {
+        Err(_) => 1,
+        Ok(v) => v
+            .parse()
+            .ok()
+            .filter(|&n| n > 0)
+            .unwrap_or_else(|| panic!("FOOTPRINT_SOAK_FACTOR must be a positive whole number, not `{v}`")),
     }
 }
 

@@ -132,8 +132,21 @@ fn sqrt_around_every_square_on_a_grid() {
     assert_eq!(sqrt_floor(u64::MAX), u32::MAX);
 }
 
+/// `FOOTPRINT_SOAK_FACTOR` (`cargo xtask soak --factor N`), 1 when unset: the multiplier of
+/// every proptest's cases (tests/support.rs's `soak_factor`, which this crate cannot reach).
+fn soak_factor() -> u32 {
+    match std::env::var("FOOTPRINT_SOAK_FACTOR") {
+        Err(_) => 1,
+        Ok(v) => v
+            .parse()
+            .ok()
+            .filter(|&n| n > 0)
+            .unwrap_or_else(|| panic!("FOOTPRINT_SOAK_FACTOR must be a positive whole number, not `{v}`")),
+    }
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(20_000))]
+    #![proptest_config(ProptestConfig::with_cases(soak_factor().saturating_mul(20_000)))]
 
     #[test]
     fn quotient_any_numerator_any_divisor(a in any::<i64>(), d in any::<i32>().prop_filter("nonzero", |d| *d != 0)) {
