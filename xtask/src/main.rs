@@ -86,7 +86,7 @@ fn main() -> ExitCode {
             Ok(())
         }
         "intmath-costs" => no_args(&rest).map(|()| {
-            run.suite("intmath-costs", COST_TOOLS, script("bash", &["firmware/intmath-costs"]).sub_workspace())
+            run.suite("intmath-costs", COST_TOOLS, script("bash", &["firmware/intmath-costs"]).fixed_target())
         }),
         "area" => {
             run.suite("area", AREA_TOOLS, script("hdl-tests/area", &rest));
@@ -153,10 +153,11 @@ fn script(program: &str, args: &[&str]) -> Script {
 }
 
 impl Script {
-    /// The scripts of the folders with their own workspace (nostd-proof, fuzz, firmware) and
-    /// hdl-tests/run read their builds under their own target/: a CARGO_TARGET_DIR meant for
-    /// the main workspace would move those builds away from them.
-    fn sub_workspace(mut self) -> Self {
+    /// For a command whose builds are read at fixed paths under a target/ folder: the
+    /// scripts of the folders with their own workspace (nostd-proof, fuzz, firmware) under
+    /// theirs, hdl-tests/run and scripts/merge-costs under the root's. A CARGO_TARGET_DIR
+    /// (one elsewhere) would move those builds away from where they are read.
+    fn fixed_target(mut self) -> Self {
         self.0.env_remove("CARGO_TARGET_DIR");
         self
     }
@@ -239,19 +240,19 @@ fn workspace_tests() -> Script {
 }
 
 fn nostd() -> Script {
-    script("bash", &["nostd-proof/check"]).sub_workspace()
+    script("bash", &["nostd-proof/check"]).fixed_target()
 }
 
 fn fuzz(seconds: &str) -> Script {
-    script("bash", &["fuzz/run", seconds]).sub_workspace()
+    script("bash", &["fuzz/run", seconds]).fixed_target()
 }
 
 fn hdl(args: &[&str]) -> Script {
-    script("hdl-tests/run", args).sub_workspace()
+    script("hdl-tests/run", args).fixed_target()
 }
 
 fn firmware() -> Script {
-    script("bash", &["firmware/run"]).sub_workspace()
+    script("bash", &["firmware/run"]).fixed_target()
 }
 
 /// `fuzz [SECONDS]`: the argument, else FUZZ_SECONDS, else 30.
@@ -288,32 +289,15 @@ fn test(run: &mut Runner) {
 
 /// The full cost run README's cost table comes from; stops at the first failed step.
 fn costs(run: &mut Runner) {
+    let words = |line: &'static str| line.split(' ').collect::<Vec<_>>();
+    let study = words("run --release --locked -p footprint-sim --bin footprint -- accuracy --out out/accuracy");
+    let bench = script("cargo", &words("bench --locked -p footprint-sim --bench pipeline"))
+        .env("CARGO_PROFILE_BENCH_LTO", "fat")
+        .env("CARGO_PROFILE_BENCH_CODEGEN_UNITS", "1")
+        .fixed_target();
     let steps = [
-        (
-            "accuracy",
-            script(
-                "cargo",
-                &[
-                    "run",
-                    "--release",
-                    "--locked",
-                    "-p",
-                    "footprint-sim",
-                    "--bin",
-                    "footprint",
-                    "--",
-                    "accuracy",
-                    "--out",
-                    "out/accuracy",
-                ],
-            ),
-        ),
-        (
-            "criterion",
-            script("cargo", &["bench", "--locked", "-p", "footprint-sim", "--bench", "pipeline"])
-                .env("CARGO_PROFILE_BENCH_LTO", "fat")
-                .env("CARGO_PROFILE_BENCH_CODEGEN_UNITS", "1"),
-        ),
+        ("accuracy", script("cargo", &study)),
+        ("criterion", bench),
         ("firmware", firmware()),
         ("merge-costs", script("python3", &["scripts/merge-costs"])),
     ];
