@@ -114,7 +114,9 @@ pub fn ensure(names: &[&str], logs: &Path) -> Result<(), String> {
         return Ok(());
     }
     let mut msg = format!("cannot install {}", still.join(", "));
-    if !reasons.is_empty() {
+    if reasons.is_empty() {
+        msg += ": still not found after installing (not on PATH?)";
+    } else {
         let _ = write!(msg, ": {}", reasons.join("; "));
     }
     Err(msg)
