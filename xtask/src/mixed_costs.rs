@@ -55,7 +55,9 @@ fn count(exe: &Path, profile: &Path, args: &[&str], calls: u32) -> Result<i64, S
     let status = Command::new("valgrind")
         .arg("--tool=callgrind")
         .arg(format!("--callgrind-out-file={}", profile.display()))
-        .arg("--toggle-collect=footprint_sim::accuracy::measured*")
+        // `*accuracy`: the module is footprint_sim::accuracy, or commands::accuracy on main
+        // since host-sim's folders were regrouped (bc3bc27).
+        .arg("--toggle-collect=footprint_sim::*accuracy::measured*")
         .arg(exe)
         .arg("cost")
         .args(args)
