@@ -159,7 +159,8 @@ fn render_dump_writes_npy_maps() {
             let header = std::str::from_utf8(&bytes[10..10 + header_len]).unwrap();
             // The quick size: a quarter of 320 x 240.
             assert!(
-                header.contains(&format!("'descr': '{descr}'")) && header.contains("'shape': (60, 80)"),
+                header.contains(&format!("'descr': '{descr}'"))
+                    && header.replace(", )", ")").contains("'shape': (60, 80)"),
                 "{header}"
             );
             let item = if descr == "|u1" { 1 } else { 4 };

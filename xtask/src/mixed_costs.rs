@@ -49,15 +49,14 @@ fn per_fragment(exe: &Path, profile: &Path, args: &[&str]) -> Result<i64, String
     Ok((count(exe, profile, args, 320)? - count(exe, profile, args, 64)?) / 256)
 }
 
-/// Callgrind's total inside `accuracy::measured*` for `footprint cost ARGS CALLS`.
+/// Callgrind's total inside `accuracy::cost::measured*` for `footprint cost ARGS CALLS`.
 fn count(exe: &Path, profile: &Path, args: &[&str], calls: u32) -> Result<i64, String> {
     let shown = format!("footprint cost {} {calls}", args.join(" "));
     let status = Command::new("valgrind")
         .arg("--tool=callgrind")
         .arg(format!("--callgrind-out-file={}", profile.display()))
-        // `*accuracy`: the module is footprint_sim::accuracy, or commands::accuracy on main
-        // since host-sim's folders were regrouped (bc3bc27).
-        .arg("--toggle-collect=footprint_sim::*accuracy::measured*")
+        // The measured loop's path: `MEASURED` in host-sim/src/commands/accuracy/cost.rs.
+        .arg("--toggle-collect=footprint_sim::commands::accuracy::cost::measured*")
         .arg(exe)
         .arg("cost")
         .args(args)
