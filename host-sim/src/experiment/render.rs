@@ -6,7 +6,8 @@ use crate::imaging::Image;
 use crate::numeric::formats::{self, Format, TableMode};
 use crate::numeric::fragment::FootprintF64;
 use crate::numeric::reference;
-use crate::scene::geometry::{self, Hit};
+use crate::scene::hit::Hit;
+use crate::scene::shapes::intersect;
 use crate::scene::world::{Params, World};
 use footprint_core::Face;
 use glam::DVec3;
@@ -225,7 +226,7 @@ fn fine_normal(world: &World, hit: &Hit) -> DVec3 {
 fn ray_colour(world: &World, x: f64, y: f64) -> Option<[f32; 3]> {
     let cam = &world.camera;
     let v = cam.view(x, y);
-    let hit = geometry::intersect(&world.shape, cam.eye, v)?;
+    let hit = intersect(&world.shape, cam.eye, v)?;
     let r = to_cube(world, reflected(v, fine_normal(world, &hit)));
     Some(world.env.bilinear_dir(r, 0))
 }
@@ -267,7 +268,7 @@ pub fn interior(world: &World, x: u32, y: u32) -> bool {
     let cam = &world.camera;
     [(0.5, 0.5), (-0.5, -0.5), (1.5, -0.5), (-0.5, 1.5), (1.5, 1.5)]
         .iter()
-        .all(|(dx, dy)| geometry::intersect(&world.shape, cam.eye, cam.view(x as f64 + dx, y as f64 + dy)).is_some())
+        .all(|(dx, dy)| intersect(&world.shape, cam.eye, cam.view(x as f64 + dx, y as f64 + dy)).is_some())
 }
 
 /// The GPU peer's footprint from the reflected vectors of a pixel and the finite

@@ -18,7 +18,7 @@
 
 use crate::numeric::fragment::BumpF64;
 use crate::numeric::reference::{local_frame, perturbed_normal};
-use crate::scene::geometry::Hit;
+use crate::scene::hit::Hit;
 use glam::{DMat2, DVec2, DVec3};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -442,7 +442,7 @@ pub fn roughness(m: &Moments) -> ([f64; 2], [f64; 3]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::geometry::{intersect, Shape};
+    use crate::scene::shapes::{intersect, Shape};
 
     fn sigma_of(d: [f64; 3]) -> [f64; 3] {
         // B B^T for B = [[d1, d2], [0, d3]].

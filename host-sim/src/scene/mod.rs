@@ -1,7 +1,12 @@
 //! Scenes: the scene file, the world it loads (camera, shapes, bump map, cube map), and scene-to-fragment.
 
 pub mod bump;
+pub mod camera;
+pub mod differential;
 pub mod envmap;
 pub mod file;
-pub mod geometry;
+pub mod hit;
+pub mod mesh;
+mod roots;
+pub mod shapes;
 pub mod world;

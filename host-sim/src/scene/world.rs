@@ -4,11 +4,14 @@
 use crate::imaging::ToneMap;
 use crate::numeric::fragment::FragmentF64;
 use crate::scene::bump::{self, BumpMap, BumpSource};
+use crate::scene::camera::Camera;
+use crate::scene::differential::pixel_derivatives;
 use crate::scene::envmap::{CubeMap, Pattern};
 use crate::scene::file;
 use crate::scene::file::{BumpSourceSpec, EnvironmentContent, ObjectSpec, Scene};
-use crate::scene::geometry::Hit;
-use crate::scene::geometry::{self, Camera, Shape};
+use crate::scene::hit::Hit;
+use crate::scene::mesh::load_obj;
+use crate::scene::shapes::{intersect, tessellate_torus, Shape};
 use footprint_core::EffectSet;
 use glam::{DMat3, DVec3};
 use std::path::{Path, PathBuf};
@@ -60,7 +63,7 @@ pub fn build(scene: Scene, downscale: u32) -> Result<World, String> {
             Shape::Cylinder { base: dvec(*base), axis: dvec(*axis).normalize(), radius: radius.0, height: height.0 }
         }
         ObjectSpec::Torus { centre, axis, major, minor, tessellate } => match tessellate {
-            Some([segments, rings]) => Shape::Mesh(geometry::tessellate_torus(
+            Some([segments, rings]) => Shape::Mesh(tessellate_torus(
                 dvec(*centre),
                 dvec(*axis).normalize(),
                 major.0,
@@ -81,7 +84,7 @@ pub fn build(scene: Scene, downscale: u32) -> Result<World, String> {
             focal_length: focal_length.0,
             radius: radius.0,
         },
-        ObjectSpec::Mesh { obj } => Shape::Mesh(geometry::load_obj(scene.resolve(obj))?),
+        ObjectSpec::Mesh { obj } => Shape::Mesh(load_obj(scene.resolve(obj))?),
     };
     let bump = match &scene.material.bump {
         None => None,
@@ -163,11 +166,11 @@ impl World {
     pub fn fragment(&self, px: u32, py: u32, params: &Params) -> Option<(FragmentF64, Hit)> {
         let cam = &self.camera;
         let v = cam.view(px as f64 + 0.5, py as f64 + 0.5);
-        let hit = geometry::intersect(&self.shape, cam.eye, v)?;
+        let hit = intersect(&self.shape, cam.eye, v)?;
         let mut f = FragmentF64::new(v, hit.normal);
         f.dv_dx = cam.right;
         f.dv_dy = cam.up;
-        let d = geometry::pixel_derivatives(&self.shape, &hit, cam, v, cam.right, cam.up);
+        let d = pixel_derivatives(&self.shape, &hit, cam, v, cam.right, cam.up);
         if self.effects.curvature {
             f.dn_dx = d.dn_dx;
             f.dn_dy = d.dn_dy;
