@@ -1,5 +1,6 @@
-//! Cube environment maps: face coordinates (method.md section 1), mip chains, seamless
-//! bilinear and trilinear sampling, procedural test patterns and image loading.
+//! Cube environment maps: storage, mip chains, seamless bilinear and trilinear sampling,
+//! image loading, and baking a procedural [`Pattern`]. Face coordinates are
+//! [`cubeface`](crate::scene::cubeface)'s.
 //!
 //! Texel mapping, every level: a face of `s x s` texels spans u, v in [-1, 1]; texel column
 //! `x = floor((u + 1)/2 s)`, row `y = floor((v + 1)/2 s)`; texel (i, j) has its centre at
@@ -14,56 +15,11 @@ use image::ColorType;
 use rayon::prelude::*;
 
 use crate::imaging::srgb_decode;
+use crate::scene::cubeface::{face_dir, face_uv, FACE_NAMES};
+use crate::scene::pattern::Pattern;
 
 /// The largest accepted face size.
 pub const MAX_FACE_SIZE: u32 = 8192;
-
-/// Face names by face code.
-pub const FACE_NAMES: [&str; 6] = ["+x", "-x", "+y", "-y", "+z", "-z"];
-
-/// The face and face coordinates (u, v) in [-1, 1] of direction `dir` (method.md section 1:
-/// major axis the largest |component|, ties z over y over x). A zero or non-finite `dir`
-/// gives face +z, uv (0, 0).
-pub fn face_uv(dir: DVec3) -> (u8, [f64; 2]) {
-    let a = dir.abs();
-    if !dir.is_finite() || a.max_element() == 0.0 {
-        return (4, [0.0, 0.0]);
-    }
-    let (face, sc, tc, ma) = if a.z >= a.y && a.z >= a.x {
-        if dir.z >= 0.0 {
-            (4, dir.x, -dir.y, a.z)
-        } else {
-            (5, -dir.x, -dir.y, a.z)
-        }
-    } else if a.y >= a.x {
-        if dir.y >= 0.0 {
-            (2, dir.x, dir.z, a.y)
-        } else {
-            (3, dir.x, -dir.z, a.y)
-        }
-    } else if dir.x >= 0.0 {
-        (0, -dir.z, -dir.y, a.x)
-    } else {
-        (1, dir.z, -dir.y, a.x)
-    };
-    (face, [sc / ma, tc / ma])
-}
-
-/// The inverse of [`face_uv`]: the (unnormalised) direction of face coordinates `uv` on
-/// `face`, `sign(ma) e_m + s_i u e_i + s_j v e_j`; valid for uv beyond [-1, 1] too. Zero for
-/// a face code above 5.
-pub fn face_dir(face: u8, uv: [f64; 2]) -> DVec3 {
-    let [u, v] = uv;
-    match face {
-        0 => DVec3::new(1.0, -v, -u),
-        1 => DVec3::new(-1.0, -v, u),
-        2 => DVec3::new(u, 1.0, v),
-        3 => DVec3::new(u, -1.0, -v),
-        4 => DVec3::new(u, -v, 1.0),
-        5 => DVec3::new(-u, -v, -1.0),
-        _ => DVec3::ZERO,
-    }
-}
 
 /// Centre of texel `i` of `s` along one face axis, in face units.
 fn texel_centre(i: i64, s: u32) -> f64 {
@@ -75,113 +31,6 @@ fn check_size(size: u32) -> Result<(), String> {
         Err(format!("face size {size} is not a power of two in 1..={MAX_FACE_SIZE}"))
     } else {
         Ok(())
-    }
-}
-
-/// A procedural environment, defined on the sphere of directions (continuous across face
-/// edges), high-frequency on purpose so that unfiltered lookups alias. With
-/// `lon = atan2(x, -z)` and `lat = asin(y)` of the unit direction; a count of 0 counts as 1.
-/// An odd count around the equator makes two cells of one colour meet at lon = 180 deg.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Pattern {
-    /// Checkerboard in longitude/latitude, light/dark: `cells` cells around the equator,
-    /// `cells / 2` from pole to pole (square at the equator).
-    Checker {
-        /// Cells around the equator.
-        cells: u32,
-    },
-    /// Meridian stripes, red/cream: `count` stripes around the equator.
-    Stripes {
-        /// Stripes around the equator.
-        count: u32,
-    },
-    /// Grid of thin lines, `360/lines` degrees apart, on a dark background: meridians
-    /// (great circles, yellow) and parallels from the equator (cyan).
-    Grid {
-        /// Lines around the equator.
-        lines: u32,
-        /// Line width in degrees (clamped to [0, the spacing]).
-        width: f64,
-    },
-    /// Text-like lines of blocky glyphs (5x7 blocks in 6x8 cells) from a hash of the cell,
-    /// in three inks on paper: `rows` text lines from pole to pole, glyph cells kept roughly
-    /// square at every latitude.
-    Glyphs {
-        /// Text lines from pole to pole.
-        rows: u32,
-    },
-}
-
-const CHECKER: [[f32; 3]; 2] = [[0.9, 0.9, 0.85], [0.03, 0.05, 0.12]];
-const STRIPES: [[f32; 3]; 2] = [[0.8, 0.15, 0.05], [0.9, 0.85, 0.6]];
-const GRID_BACKGROUND: [f32; 3] = [0.02, 0.03, 0.05];
-const GRID_PARALLEL: [f32; 3] = [0.1, 0.7, 0.9];
-const GRID_MERIDIAN: [f32; 3] = [0.95, 0.75, 0.1];
-const PAPER: [f32; 3] = [0.85, 0.82, 0.72];
-const INKS: [[f32; 3]; 3] = [[0.02, 0.02, 0.03], [0.45, 0.03, 0.02], [0.02, 0.06, 0.35]];
-
-fn splitmix64(z: u64) -> u64 {
-    let z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    let z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-fn hash3(a: u64, b: u64, c: u64) -> u64 {
-    splitmix64(a ^ splitmix64(b ^ splitmix64(c)))
-}
-
-impl Pattern {
-    /// The colour (linear RGB) in unit direction `d`.
-    fn colour(&self, d: DVec3) -> [f32; 3] {
-        let lon = d.x.atan2(-d.z);
-        let lat = d.y.clamp(-1.0, 1.0).asin();
-        let t_lon = (lon + PI) / PI; // [0, 2] around
-        let t_lat = (lat + FRAC_PI_2) / PI; // [0, 1] south to north
-        match *self {
-            Pattern::Checker { cells } => {
-                let n = f64::from(cells.max(1));
-                let i = (0.5 * t_lon * n).floor() as i64 + (0.5 * t_lat * n).floor() as i64;
-                CHECKER[i.rem_euclid(2) as usize]
-            }
-            Pattern::Stripes { count } => {
-                let i = (0.5 * t_lon * f64::from(count.max(1))).floor() as i64;
-                STRIPES[i.rem_euclid(2) as usize]
-            }
-            Pattern::Grid { lines, width } => {
-                let spacing = 2.0 * PI / f64::from(lines.max(1));
-                let half = 0.5 * width.to_radians().clamp(0.0, spacing);
-                let off = |a: f64| {
-                    let r = a.rem_euclid(spacing);
-                    r.min(spacing - r)
-                };
-                if off(lat) < half {
-                    GRID_PARALLEL
-                } else if off(lon) * lat.cos() < half {
-                    GRID_MERIDIAN
-                } else {
-                    GRID_BACKGROUND
-                }
-            }
-            Pattern::Glyphs { rows } => {
-                let n = rows.max(1);
-                let fr = t_lat * f64::from(n);
-                let row = (fr.floor() as i64).clamp(0, i64::from(n) - 1);
-                let lat_c = (row as f64 + 0.5) / f64::from(n) * PI - FRAC_PI_2;
-                // Cells 6 blocks wide, 8 high: width 0.75 of the row height.
-                let cols = ((2.0 * f64::from(n) * lat_c.cos() / 0.75).round() as i64).max(1);
-                let fc = 0.5 * t_lon * cols as f64;
-                let col = (fc.floor() as i64).clamp(0, cols - 1);
-                let bx = ((fc - col as f64) * 6.0).floor() as u64;
-                let by = ((fr - row as f64) * 8.0).floor() as u64;
-                let cell = hash3(row as u64, col as u64, 0x676c_7970);
-                if bx >= 5 || by >= 7 || cell & 7 == 0 || hash3(cell, bx, by) & 1 == 0 {
-                    PAPER
-                } else {
-                    INKS[((cell >> 3) % 3) as usize]
-                }
-            }
-        }
     }
 }
 
@@ -447,6 +296,7 @@ impl CubeMap {
 mod tests {
     use super::*;
     use crate::imaging::write_png_rgb8;
+    use crate::scene::cubeface::spiral;
     use std::fs;
     use std::path::PathBuf;
 
@@ -463,57 +313,6 @@ mod tests {
 
     fn dist(a: [f32; 3], b: [f32; 3]) -> f32 {
         (0..3).map(|k| (a[k] - b[k]).abs()).fold(0.0, f32::max)
-    }
-
-    /// Directions spread over the sphere (a Fibonacci spiral).
-    fn spiral(n: usize) -> impl Iterator<Item = DVec3> {
-        (0..n).map(move |i| {
-            let y = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
-            let phi = i as f64 * 2.399_963_229_728_653;
-            let r = (1.0 - y * y).sqrt();
-            DVec3::new(r * phi.cos(), y, r * phi.sin())
-        })
-    }
-
-    #[test]
-    fn face_uv_table() {
-        let axes =
-            [(DVec3::X, 0), (DVec3::NEG_X, 1), (DVec3::Y, 2), (DVec3::NEG_Y, 3), (DVec3::Z, 4), (DVec3::NEG_Z, 5)];
-        for (d, f) in axes {
-            assert_eq!(face_uv(2.5 * d), (f, [0.0, 0.0]), "{d}");
-        }
-        let cases = [
-            (DVec3::new(1.0, 0.5, -0.25), 0, [0.25, -0.5]),
-            (DVec3::new(-2.0, 0.5, 1.0), 1, [0.5, -0.25]),
-            (DVec3::new(0.4, 0.8, -0.2), 2, [0.5, -0.25]),
-            (DVec3::new(0.3, -0.9, 0.6), 3, [1.0 / 3.0, -2.0 / 3.0]),
-            (DVec3::new(0.5, 0.25, 1.0), 4, [0.5, -0.25]),
-            (DVec3::new(-0.2, 0.4, -0.8), 5, [0.25, -0.5]),
-            // Ties: z over y over x.
-            (DVec3::new(1.0, 1.0, 0.0), 2, [1.0, 0.0]),
-            (DVec3::new(1.0, 1.0, 1.0), 4, [1.0, -1.0]),
-            (DVec3::new(-1.0, 0.0, 1.0), 4, [-1.0, 0.0]),
-            (DVec3::new(0.0, -1.0, -1.0), 5, [0.0, 1.0]),
-        ];
-        for (d, f, uv) in cases {
-            let (g, w) = face_uv(d);
-            assert_eq!(g, f, "{d}");
-            assert!((w[0] - uv[0]).abs() < 1e-15 && (w[1] - uv[1]).abs() < 1e-15, "{d}: {w:?}");
-        }
-        assert_eq!(face_uv(DVec3::ZERO), (4, [0.0, 0.0]));
-        assert_eq!(face_uv(DVec3::new(f64::NAN, 1.0, 0.0)), (4, [0.0, 0.0]));
-        assert_eq!(face_dir(0, [0.3, 0.7]), DVec3::new(1.0, -0.7, -0.3));
-    }
-
-    #[test]
-    fn inverse_is_parallel() {
-        for r in spiral(2000) {
-            let (f, uv) = face_uv(r);
-            assert!(uv[0].abs() <= 1.0 && uv[1].abs() <= 1.0);
-            let back = face_dir(f, uv);
-            assert!(back.normalize().dot(r) > 1.0 - 1e-12, "{r} -> {back}");
-            assert_eq!(face_uv(back).0, f);
-        }
     }
 
     #[test]

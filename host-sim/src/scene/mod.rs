@@ -2,11 +2,13 @@
 
 pub mod bump;
 pub mod camera;
+pub mod cubeface;
 pub mod differential;
 pub mod envmap;
 pub mod file;
 pub mod hit;
 pub mod mesh;
+pub mod pattern;
 mod roots;
 pub mod shapes;
 pub mod world;

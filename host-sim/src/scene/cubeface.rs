@@ -1,0 +1,108 @@
+//! Cube-face coordinates (method.md section 1): the face and (u, v) of a direction, and the
+//! inverse, for lookups and for probes that continue on another face.
+
+use glam::DVec3;
+
+/// Face names by face code.
+pub const FACE_NAMES: [&str; 6] = ["+x", "-x", "+y", "-y", "+z", "-z"];
+
+/// The face and face coordinates (u, v) in [-1, 1] of direction `dir` (method.md section 1:
+/// major axis the largest |component|, ties z over y over x). A zero or non-finite `dir`
+/// gives face +z, uv (0, 0).
+pub fn face_uv(dir: DVec3) -> (u8, [f64; 2]) {
+    let a = dir.abs();
+    if !dir.is_finite() || a.max_element() == 0.0 {
+        return (4, [0.0, 0.0]);
+    }
+    let (face, sc, tc, ma) = if a.z >= a.y && a.z >= a.x {
+        if dir.z >= 0.0 {
+            (4, dir.x, -dir.y, a.z)
+        } else {
+            (5, -dir.x, -dir.y, a.z)
+        }
+    } else if a.y >= a.x {
+        if dir.y >= 0.0 {
+            (2, dir.x, dir.z, a.y)
+        } else {
+            (3, dir.x, -dir.z, a.y)
+        }
+    } else if dir.x >= 0.0 {
+        (0, -dir.z, -dir.y, a.x)
+    } else {
+        (1, dir.z, -dir.y, a.x)
+    };
+    (face, [sc / ma, tc / ma])
+}
+
+/// The inverse of [`face_uv`]: the (unnormalised) direction of face coordinates `uv` on
+/// `face`, `sign(ma) e_m + s_i u e_i + s_j v e_j`; valid for uv beyond [-1, 1] too. Zero for
+/// a face code above 5.
+pub fn face_dir(face: u8, uv: [f64; 2]) -> DVec3 {
+    let [u, v] = uv;
+    match face {
+        0 => DVec3::new(1.0, -v, -u),
+        1 => DVec3::new(-1.0, -v, u),
+        2 => DVec3::new(u, 1.0, v),
+        3 => DVec3::new(u, -1.0, -v),
+        4 => DVec3::new(u, -v, 1.0),
+        5 => DVec3::new(-u, -v, -1.0),
+        _ => DVec3::ZERO,
+    }
+}
+
+/// Directions spread over the sphere (a Fibonacci spiral), for tests.
+#[cfg(test)]
+pub(super) fn spiral(n: usize) -> impl Iterator<Item = DVec3> {
+    (0..n).map(move |i| {
+        let y = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
+        let phi = i as f64 * 2.399_963_229_728_653;
+        let r = (1.0 - y * y).sqrt();
+        DVec3::new(r * phi.cos(), y, r * phi.sin())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn face_uv_table() {
+        let axes =
+            [(DVec3::X, 0), (DVec3::NEG_X, 1), (DVec3::Y, 2), (DVec3::NEG_Y, 3), (DVec3::Z, 4), (DVec3::NEG_Z, 5)];
+        for (d, f) in axes {
+            assert_eq!(face_uv(2.5 * d), (f, [0.0, 0.0]), "{d}");
+        }
+        let cases = [
+            (DVec3::new(1.0, 0.5, -0.25), 0, [0.25, -0.5]),
+            (DVec3::new(-2.0, 0.5, 1.0), 1, [0.5, -0.25]),
+            (DVec3::new(0.4, 0.8, -0.2), 2, [0.5, -0.25]),
+            (DVec3::new(0.3, -0.9, 0.6), 3, [1.0 / 3.0, -2.0 / 3.0]),
+            (DVec3::new(0.5, 0.25, 1.0), 4, [0.5, -0.25]),
+            (DVec3::new(-0.2, 0.4, -0.8), 5, [0.25, -0.5]),
+            // Ties: z over y over x.
+            (DVec3::new(1.0, 1.0, 0.0), 2, [1.0, 0.0]),
+            (DVec3::new(1.0, 1.0, 1.0), 4, [1.0, -1.0]),
+            (DVec3::new(-1.0, 0.0, 1.0), 4, [-1.0, 0.0]),
+            (DVec3::new(0.0, -1.0, -1.0), 5, [0.0, 1.0]),
+        ];
+        for (d, f, uv) in cases {
+            let (g, w) = face_uv(d);
+            assert_eq!(g, f, "{d}");
+            assert!((w[0] - uv[0]).abs() < 1e-15 && (w[1] - uv[1]).abs() < 1e-15, "{d}: {w:?}");
+        }
+        assert_eq!(face_uv(DVec3::ZERO), (4, [0.0, 0.0]));
+        assert_eq!(face_uv(DVec3::new(f64::NAN, 1.0, 0.0)), (4, [0.0, 0.0]));
+        assert_eq!(face_dir(0, [0.3, 0.7]), DVec3::new(1.0, -0.7, -0.3));
+    }
+
+    #[test]
+    fn inverse_is_parallel() {
+        for r in spiral(2000) {
+            let (f, uv) = face_uv(r);
+            assert!(uv[0].abs() <= 1.0 && uv[1].abs() <= 1.0);
+            let back = face_dir(f, uv);
+            assert!(back.normalize().dot(r) > 1.0 - 1e-12, "{r} -> {back}");
+            assert_eq!(face_uv(back).0, f);
+        }
+    }
+}
