@@ -1,53 +1,46 @@
-//! Cube-face coordinates (method.md section 1): the face and (u, v) of a direction, and the
-//! inverse, for lookups and for probes that continue on another face.
+//! Cube-face coordinates (method.md section 1) on the core's face table
+//! ([`Face::axes`]): the face and (u, v) of a direction, and the inverse, for lookups and for
+//! probes that continue on another face. The major axis is the largest |component|, ties z
+//! over y over x, the same rule as the core's `select_face`.
 
+use footprint_core::Face;
 use glam::DVec3;
 
-/// Face names by face code.
-pub const FACE_NAMES: [&str; 6] = ["+x", "-x", "+y", "-y", "+z", "-z"];
-
 /// The face and face coordinates (u, v) in [-1, 1] of direction `dir` (method.md section 1:
-/// major axis the largest |component|, ties z over y over x). A zero or non-finite `dir`
-/// gives face +z, uv (0, 0).
+/// major axis the largest |component|, ties z over y over x; `u = sc/|ma|`, `v = tc/|ma|`
+/// with sc and tc read by [`Face::axes`]). A zero or non-finite `dir` gives face +z,
+/// uv (0, 0).
 pub fn face_uv(dir: DVec3) -> (u8, [f64; 2]) {
     let a = dir.abs();
     if !dir.is_finite() || a.max_element() == 0.0 {
-        return (4, [0.0, 0.0]);
+        return (Face::PosZ.code(), [0.0, 0.0]);
     }
-    let (face, sc, tc, ma) = if a.z >= a.y && a.z >= a.x {
-        if dir.z >= 0.0 {
-            (4, dir.x, -dir.y, a.z)
-        } else {
-            (5, -dir.x, -dir.y, a.z)
-        }
+    let major = if a.z >= a.y && a.z >= a.x {
+        2
     } else if a.y >= a.x {
-        if dir.y >= 0.0 {
-            (2, dir.x, dir.z, a.y)
-        } else {
-            (3, dir.x, -dir.z, a.y)
-        }
-    } else if dir.x >= 0.0 {
-        (0, -dir.z, -dir.y, a.x)
+        1
     } else {
-        (1, dir.z, -dir.y, a.x)
+        0
     };
-    (face, [sc / ma, tc / ma])
+    let face = Face::from_major(major, dir[major] < 0.0);
+    let axes = face.axes();
+    let coord = |axis: usize, sign: i8| f64::from(sign) * dir[axis] / a[major];
+    (face.code(), [coord(axes.s_axis, axes.s_sign), coord(axes.t_axis, axes.t_sign)])
 }
 
 /// The inverse of [`face_uv`]: the (unnormalised) direction of face coordinates `uv` on
-/// `face`, `sign(ma) e_m + s_i u e_i + s_j v e_j`; valid for uv beyond [-1, 1] too. Zero for
-/// a face code above 5.
+/// `face`, `sign(ma) e_m + s_i u e_i + s_j v e_j` (for +x: (1, -v, -u)); valid for uv beyond
+/// [-1, 1] too. Zero for a face code above 5.
 pub fn face_dir(face: u8, uv: [f64; 2]) -> DVec3 {
-    let [u, v] = uv;
-    match face {
-        0 => DVec3::new(1.0, -v, -u),
-        1 => DVec3::new(-1.0, -v, u),
-        2 => DVec3::new(u, 1.0, v),
-        3 => DVec3::new(u, -1.0, -v),
-        4 => DVec3::new(u, -v, 1.0),
-        5 => DVec3::new(-u, -v, -1.0),
-        _ => DVec3::ZERO,
-    }
+    let Some(face) = Face::from_code(face) else {
+        return DVec3::ZERO;
+    };
+    let axes = face.axes();
+    let mut r = DVec3::ZERO;
+    r[axes.major] = if face.is_negative() { -1.0 } else { 1.0 };
+    r[axes.s_axis] = f64::from(axes.s_sign) * uv[0];
+    r[axes.t_axis] = f64::from(axes.t_sign) * uv[1];
+    r
 }
 
 /// Directions spread over the sphere (a Fibonacci spiral), for tests.

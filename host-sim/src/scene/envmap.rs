@@ -10,12 +10,13 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::path::Path;
 
+use footprint_core::Face;
 use glam::DVec3;
 use image::ColorType;
 use rayon::prelude::*;
 
 use crate::imaging::srgb_decode;
-use crate::scene::cubeface::{face_dir, face_uv, FACE_NAMES};
+use crate::scene::cubeface::{face_dir, face_uv};
 use crate::scene::pattern::Pattern;
 
 /// The largest accepted face size.
@@ -24,6 +25,11 @@ pub const MAX_FACE_SIZE: u32 = 8192;
 /// Centre of texel `i` of `s` along one face axis, in face units.
 fn texel_centre(i: i64, s: u32) -> f64 {
     2.0 * (i as f64 + 0.5) / f64::from(s) - 1.0
+}
+
+/// The name of face `f` (by code order) in messages.
+fn face_name(f: usize) -> &'static str {
+    Face::ALL.get(f).map_or("?", |face| face.name())
 }
 
 fn check_size(size: u32) -> Result<(), String> {
@@ -97,7 +103,7 @@ impl CubeMap {
         if let Some(f) = (0..6).find(|&f| faces[f].len() != n) {
             return Err(format!(
                 "from_faces: face {} has {} texels, expected {size}x{size}",
-                FACE_NAMES[f],
+                face_name(f),
                 faces[f].len()
             ));
         }
@@ -137,7 +143,7 @@ impl CubeMap {
             let path = paths[f];
             let (w, h, px) = read_linear(path)?;
             if w != h {
-                return Err(format!("{}: face {} is {w}x{h}, not square", path.display(), FACE_NAMES[f]));
+                return Err(format!("{}: face {} is {w}x{h}, not square", path.display(), face_name(f)));
             }
             check_size(w).map_err(|e| format!("{}: {e}", path.display()))?;
             Ok((w, px))
@@ -151,7 +157,7 @@ impl CubeMap {
                 return Err(format!(
                     "{}: face {} is {w}x{w}, but face +x ({}) is {size}x{size}",
                     paths[f].display(),
-                    FACE_NAMES[f],
+                    face_name(f),
                     paths[0].display()
                 ));
             }
