@@ -6,7 +6,8 @@
 //! right-handed parameterisation (dp_du x dp_dv along the normal): there the frame of step 1
 //! with h = dp_du gives e2 = +u and e1 = -v, and for a height field H (displacement along
 //! the normal) `b1 = -dH/de1 = +dH/dv`, `b2 = -dH/de2 = -dH/du`, so that
-//! `n_mod = n_I + |n_I| (b1 e1 + b2 e2)` is the displaced surface's normal to first order.
+//! `n_mod = n_I + |n_I| (b1 e1 + b2 e2)` is the displaced surface's normal to first order
+//! ([`heights`](crate::scene::heights) makes them from height fields).
 //! At a hit the stored slopes are carried into the hit's own frame by the linear map A of
 //! [`BumpMap::fragment_bump`] (identity in that case; it handles stretched, skewed or
 //! left-handed parameters, e.g. a normal flipped to face the viewer).
@@ -20,65 +21,9 @@ use crate::numeric::fragment::BumpF64;
 use crate::numeric::reference::{local_frame, perturbed_normal};
 use crate::scene::hit::Hit;
 use glam::{DMat2, DVec2, DVec3};
-use rand::{Rng, SeedableRng};
-use rand_pcg::Pcg64;
-use std::f64::consts::{PI, TAU};
-use std::path::{Path, PathBuf};
 
 /// The largest accepted resolution (texels per side).
 pub const MAX_RESOLUTION: u32 = 4096;
-
-/// Where a bump map's heights come from. Lengths are world lengths; the map repeats with
-/// period `L = resolution * texel_size` in u and v.
-#[derive(Clone, Debug, PartialEq)]
-pub enum BumpSource {
-    /// `H = amplitude sum_k sin(k_k . (u, v) + phase_k)` over `directions` waves at angles
-    /// `pi (k + offset)/directions`, each wave vector rounded to the nearest that repeats
-    /// with the map (so the wavelength is approximate); offset and phases from `seed`.
-    Waves {
-        /// Amplitude of each wave.
-        amplitude: f64,
-        /// Wavelength.
-        wavelength: f64,
-        /// Number of waves (at least 1).
-        directions: u32,
-        /// Random seed.
-        seed: u64,
-    },
-    /// `count` straight grooves of random position, direction and length (L/4 to L/2):
-    /// `H = -depth (1 - (d/width)^2)^2` within `width` of the segment, the deepest groove
-    /// wins where they cross.
-    Scratches {
-        /// Number of grooves.
-        count: u32,
-        /// Groove depth (nonnegative).
-        depth: f64,
-        /// Groove half-width (at most L/4).
-        width: f64,
-        /// Random seed.
-        seed: u64,
-    },
-    /// Periodic value noise: values uniform in [-amplitude, amplitude] on a lattice of
-    /// about `feature_size` spacing (L/feature_size cells rounded, 1 to resolution),
-    /// interpolated with the quintic fade `6t^5 - 15t^4 + 10t^3`.
-    Noise {
-        /// Largest height.
-        amplitude: f64,
-        /// Lattice spacing.
-        feature_size: f64,
-        /// Random seed.
-        seed: u64,
-    },
-    /// A square, power-of-two PNG (grey, or the luma of RGB) whose size sets the resolution:
-    /// `H = luma * height_scale` with luma in [0, 1]; image x runs along u, the bottom row is
-    /// v = 0.
-    HeightMap {
-        /// PNG file.
-        path: PathBuf,
-        /// World height of luma 1.
-        height_scale: f64,
-    },
-}
 
 /// Slope moments over a texel's area: `m1 = E[b] = (E[b1], E[b2])` and
 /// `m2 = E[b b^T] = (E[b1 b1], E[b1 b2], E[b2 b2])`.
@@ -125,163 +70,12 @@ pub struct BumpMap {
     levels: Vec<Level>,
 }
 
-/// Builds a bump map from `source` on a `resolution x resolution` grid (a power of two up to
-/// [`MAX_RESOLUTION`]; ignored for a height map, whose size sets it): heights at texel
-/// centres, slopes by wrapped central differences, then the pyramid.
-pub fn build(source: &BumpSource, resolution: u32, texel_size: f64) -> Result<BumpMap, String> {
-    if !(texel_size > 0.0 && texel_size.is_finite()) {
-        return Err(format!("bump map: texel size {texel_size} is not positive"));
-    }
-    let (n, heights) = heights(source, resolution, texel_size)?;
-    let n_us = n as usize;
-    let h = |i: usize, j: usize| heights[(j % n_us) * n_us + i % n_us];
-    let slopes: Vec<[f64; 2]> = (0..n_us * n_us)
-        .map(|k| {
-            let (i, j) = (k % n_us + n_us, k / n_us + n_us);
-            let du = (h(i + 1, j) - h(i - 1, j)) / (2.0 * texel_size);
-            let dv = (h(i, j + 1) - h(i, j - 1)) / (2.0 * texel_size);
-            [dv, -du]
-        })
-        .collect();
-    BumpMap::from_slopes(n, texel_size, &slopes)
-}
-
-fn check_resolution(resolution: u32) -> Result<(), String> {
+pub(super) fn check_resolution(resolution: u32) -> Result<(), String> {
     if resolution.is_power_of_two() && resolution <= MAX_RESOLUTION {
         Ok(())
     } else {
         Err(format!("bump map: resolution {resolution} is not a power of two up to {MAX_RESOLUTION}"))
     }
-}
-
-/// The waves of [`BumpSource::Waves`]: (wave vector, phase).
-fn wave_set(wavelength: f64, directions: u32, seed: u64, period: f64) -> Vec<(DVec2, f64)> {
-    let mut rng = Pcg64::seed_from_u64(seed);
-    let offset: f64 = rng.random();
-    (0..directions)
-        .map(|k| {
-            let angle = PI * (f64::from(k) + offset) / f64::from(directions);
-            let dir = DVec2::new(angle.cos(), angle.sin());
-            let mut cycles = (dir * (period / wavelength)).round();
-            if cycles == DVec2::ZERO {
-                cycles = if dir.x.abs() >= dir.y.abs() {
-                    DVec2::new(dir.x.signum(), 0.0)
-                } else {
-                    DVec2::new(0.0, dir.y.signum())
-                };
-            }
-            (cycles * (TAU / period), TAU * rng.random::<f64>())
-        })
-        .collect()
-}
-
-/// The grid size and the heights at the texel centres ((i + 1/2) ts, (j + 1/2) ts).
-fn heights(source: &BumpSource, resolution: u32, ts: f64) -> Result<(u32, Vec<f64>), String> {
-    let n = resolution as usize;
-    let period = n as f64 * ts;
-    let centre = |k: usize| DVec2::new((k % n) as f64 + 0.5, (k / n) as f64 + 0.5) * ts;
-    let finite = |name: &str, x: f64| {
-        if x.is_finite() {
-            Ok(())
-        } else {
-            Err(format!("bump map: {name} {x} is not finite"))
-        }
-    };
-    match source {
-        BumpSource::Waves { amplitude, wavelength, directions, seed } => {
-            check_resolution(resolution)?;
-            finite("wave amplitude", *amplitude)?;
-            if !(*wavelength > 0.0 && wavelength.is_finite()) || *directions == 0 {
-                return Err(format!(
-                    "bump map: waves need a positive wavelength ({wavelength}) and at least one direction ({directions})"
-                ));
-            }
-            let waves = wave_set(*wavelength, *directions, *seed, period);
-            let height = |p: DVec2| waves.iter().map(|(kv, ph)| (kv.dot(p) + ph).sin()).sum::<f64>();
-            Ok((resolution, (0..n * n).map(|k| amplitude * height(centre(k))).collect()))
-        }
-        BumpSource::Scratches { count, depth, width, seed } => {
-            check_resolution(resolution)?;
-            finite("scratch depth", *depth)?;
-            if *depth < 0.0 || !(*width > 0.0 && *width <= period / 4.0) {
-                return Err(format!(
-                    "bump map: scratches need depth >= 0 ({depth}) and 0 < width <= {} ({width})",
-                    period / 4.0
-                ));
-            }
-            let mut rng = Pcg64::seed_from_u64(*seed);
-            let mut heights = vec![0.0f64; n * n];
-            for _ in 0..*count {
-                let c = DVec2::new(rng.random(), rng.random()) * period;
-                let angle = PI * rng.random::<f64>();
-                let dir = DVec2::new(angle.cos(), angle.sin());
-                let half = period * (0.125 + 0.125 * rng.random::<f64>());
-                // Texels within reach, by unwrapped index (so offsets need no wrapping).
-                let reach = ((half + width) / ts).ceil() as i64 + 1;
-                let (ci, cj) = ((c.x / ts).floor() as i64, (c.y / ts).floor() as i64);
-                for j in cj - reach..=cj + reach {
-                    for i in ci - reach..=ci + reach {
-                        let p = DVec2::new(i as f64 + 0.5, j as f64 + 0.5) * ts - c;
-                        let d = (p - dir * p.dot(dir).clamp(-half, half)).length();
-                        if d < *width {
-                            let x = 1.0 - (d / width).powi(2);
-                            let wrap = |k: i64| k.rem_euclid(n as i64) as usize;
-                            let h = &mut heights[wrap(j) * n + wrap(i)];
-                            *h = (*h).min(-depth * x * x);
-                        }
-                    }
-                }
-            }
-            Ok((resolution, heights))
-        }
-        BumpSource::Noise { amplitude, feature_size, seed } => {
-            check_resolution(resolution)?;
-            finite("noise amplitude", *amplitude)?;
-            if !(*feature_size > 0.0 && feature_size.is_finite()) {
-                return Err(format!("bump map: noise feature size {feature_size} is not positive"));
-            }
-            let cells = ((period / feature_size).round() as usize).clamp(1, n);
-            let mut rng = Pcg64::seed_from_u64(*seed);
-            let lattice: Vec<f64> = (0..cells * cells).map(|_| rng.random_range(-1.0..=1.0)).collect();
-            let value = |i: usize, j: usize| lattice[(j % cells) * cells + i % cells];
-            let fade = |t: f64| t * t * t * (t * (6.0 * t - 15.0) + 10.0);
-            Ok((
-                resolution,
-                (0..n * n)
-                    .map(|k| {
-                        let p = centre(k) * (cells as f64 / period);
-                        let (i, j) = (p.x.floor() as usize, p.y.floor() as usize);
-                        let (fx, fy) = (fade(p.x - p.x.floor()), fade(p.y - p.y.floor()));
-                        let row = |j| value(i, j) + (value(i + 1, j) - value(i, j)) * fx;
-                        amplitude * (row(j) + (row(j + 1) - row(j)) * fy)
-                    })
-                    .collect(),
-            ))
-        }
-        BumpSource::HeightMap { path, height_scale } => load_heights(path, *height_scale),
-    }
-}
-
-/// Heights of a PNG height map, bottom row first; errors name the file.
-fn load_heights(path: &Path, scale: f64) -> Result<(u32, Vec<f64>), String> {
-    let name = path.display();
-    if !scale.is_finite() {
-        return Err(format!("{name}: height scale {scale} is not finite"));
-    }
-    let image = image::ImageReader::open(path)
-        .and_then(|r| r.with_guessed_format())
-        .map_err(|e| format!("{name}: {e}"))?
-        .decode()
-        .map_err(|e| format!("{name}: {e}"))?;
-    let (w, h) = (image.width(), image.height());
-    if w != h || !w.is_power_of_two() || w > MAX_RESOLUTION {
-        return Err(format!(
-            "{name}: height map is {w}x{h}, not square with a power-of-two side up to {MAX_RESOLUTION}"
-        ));
-    }
-    let luma = image.to_luma32f();
-    let heights = (0..w * w).map(|k| f64::from(luma.get_pixel(k % w, w - 1 - k / w).0[0]) * scale).collect();
-    Ok((w, heights))
 }
 
 impl BumpMap {
@@ -440,9 +234,20 @@ pub fn roughness(m: &Moments) -> ([f64; 2], [f64; 3]) {
 }
 
 #[cfg(test)]
+impl BumpMap {
+    /// The moments of texel (i, j) of level k.
+    pub(super) fn texel(&self, k: usize, i: usize, j: usize) -> Moments {
+        let l = &self.levels[k];
+        l.texels[j * l.size + i]
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
     use crate::scene::shapes::{intersect, Shape};
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64;
 
     fn sigma_of(d: [f64; 3]) -> [f64; 3] {
         // B B^T for B = [[d1, d2], [0, d3]].
@@ -479,11 +284,6 @@ mod tests {
         assert!(d.iter().all(|x| x.is_finite() && *x >= 0.0));
     }
 
-    fn texel(map: &BumpMap, k: usize, i: usize, j: usize) -> Moments {
-        let l = &map.levels[k];
-        l.texels[j * l.size + i]
-    }
-
     #[test]
     fn pyramid_levels_are_means_of_their_children() {
         let mut rng = Pcg64::seed_from_u64(3);
@@ -496,8 +296,8 @@ mod tests {
             for j in 0..size {
                 for i in 0..size {
                     let kids = [(0, 0), (1, 0), (0, 1), (1, 1)]
-                        .map(|(a, b)| texel(&map, k - 1, 2 * i + a, 2 * j + b).to_array());
-                    let got = texel(&map, k, i, j).to_array();
+                        .map(|(a, b)| map.texel(k - 1, 2 * i + a, 2 * j + b).to_array());
+                    let got = map.texel(k, i, j).to_array();
                     for c in 0..5 {
                         let mean = kids.iter().map(|t| t[c]).sum::<f64>() / 4.0;
                         assert!((got[c] - mean).abs() < 1e-15);
@@ -506,7 +306,7 @@ mod tests {
             }
         }
         // The top texel holds the moments of all slopes.
-        let top = texel(&map, 3, 0, 0);
+        let top = map.texel(3, 0, 0);
         let mean1 = slopes.iter().map(|b| b[0]).sum::<f64>() / 64.0;
         let sq12 = slopes.iter().map(|b| b[0] * b[1]).sum::<f64>() / 64.0;
         assert!((top.m1[0] - mean1).abs() < 1e-15 && (top.m2[1] - sq12).abs() < 1e-15);
@@ -521,11 +321,11 @@ mod tests {
         let map = BumpMap::from_slopes(16, 0.25, &slopes).unwrap();
         for j in 0..16 {
             for i in 0..16 {
-                assert_eq!(roughness(&texel(&map, 0, i, j)).1, [0.0; 3]);
+                assert_eq!(roughness(&map.texel(0, i, j)).1, [0.0; 3]);
             }
         }
         for k in 1..map.levels.len() {
-            let m = texel(&map, k, 0, 0);
+            let m = map.texel(k, 0, 0);
             let s = covariance(&m);
             for (got, want) in s.iter().zip([0.01, -0.01, 0.01]) {
                 assert!((got - want).abs() < 1e-15, "level {k}: {s:?}");
@@ -537,92 +337,19 @@ mod tests {
         // A lookup with a two-texel footprint reads level 1 everywhere.
         let m = map.lookup(DVec2::new(1.3, -7.9), 0.5);
         assert!((covariance(&m)[0] - 0.01).abs() < 1e-15);
-        assert_eq!(map.lookup(DVec2::new(0.125, 0.125), 0.1), texel(&map, 0, 0, 0));
+        assert_eq!(map.lookup(DVec2::new(0.125, 0.125), 0.1), map.texel(0, 0, 0));
     }
 
     #[test]
     fn constant_slopes_have_no_roughness_anywhere() {
         let map = BumpMap::from_slopes(32, 0.01, &vec![[0.13, -0.37]; 32 * 32]).unwrap();
         for k in 0..map.levels.len() {
-            assert_eq!(roughness(&texel(&map, k, 0, 0)), ([0.13, -0.37], [0.0; 3]));
+            assert_eq!(roughness(&map.texel(k, 0, 0)), ([0.13, -0.37], [0.0; 3]));
         }
         for (uv, fp) in [((0.3, 0.7), 0.0), ((-1.234, 5.6), 0.037), ((9.0, -3.3), 1e3)] {
             let m = map.lookup(DVec2::new(uv.0, uv.1), fp);
             assert_eq!(roughness(&m), ([0.13, -0.37], [0.0; 3]));
         }
-    }
-
-    #[test]
-    fn wave_slopes_are_the_height_derivative() {
-        let (n, ts, wavelength, amplitude) = (64, 0.05, 32.0 * 0.05, 0.01);
-        let source = BumpSource::Waves { amplitude, wavelength, directions: 3, seed: 11 };
-        let map = build(&source, n, ts).unwrap();
-        let waves = wave_set(wavelength, 3, 11, f64::from(n) * ts);
-        let slope_scale: f64 = waves.iter().map(|(k, _)| amplitude * k.length()).sum();
-        for j in 0..n as usize {
-            for i in 0..n as usize {
-                let p = DVec2::new(i as f64 + 0.5, j as f64 + 0.5) * ts;
-                let grad: DVec2 = waves.iter().map(|(k, ph)| amplitude * *k * (k.dot(p) + ph).cos()).sum();
-                let b = texel(&map, 0, i, j).m1;
-                assert!((b[0] - grad.y).abs() < 1e-2 * slope_scale, "b1 = dH/dv");
-                assert!((b[1] + grad.x).abs() < 1e-2 * slope_scale, "b2 = -dH/du");
-            }
-        }
-    }
-
-    #[test]
-    fn procedural_sources_and_their_errors() {
-        let sources = [
-            BumpSource::Scratches { count: 20, depth: 0.01, width: 0.05, seed: 1 },
-            BumpSource::Noise { amplitude: 0.02, feature_size: 0.2, seed: 2 },
-        ];
-        for s in &sources {
-            let map = build(s, 64, 0.02).unwrap();
-            assert_eq!((map.resolution(), map.texel_size()), (64, 0.02));
-            let top = map.levels.last().unwrap().texels[0];
-            let (_, d) = roughness(&top);
-            assert!(d.iter().all(|x| x.is_finite()) && d[0] + d[2] > 0.0, "{s:?}: {d:?}");
-        }
-        let bad = [
-            build(&sources[0], 48, 0.02),
-            build(&sources[0], 64, 0.0),
-            build(&sources[0], 8, 0.02), // width above L/4
-            build(&BumpSource::Waves { amplitude: 1.0, wavelength: 1.0, directions: 0, seed: 0 }, 8, 0.1),
-        ];
-        assert!(bad.iter().all(Result::is_err));
-    }
-
-    #[test]
-    fn height_maps_load_and_bad_files_name_themselves() {
-        let dir = std::env::temp_dir().join(format!("footprint-bump-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let load = |path: &Path| build(&BumpSource::HeightMap { path: path.to_path_buf(), height_scale: 1.0 }, 0, 0.5);
-        // Brighter towards the top: H rises with v, so b1 = dH/dv > 0 away from the wrap.
-        let good = dir.join("ramp.png");
-        image::GrayImage::from_fn(4, 4, |_, y| image::Luma([(3 - y) as u8 * 80])).save(&good).unwrap();
-        let map = load(&good).unwrap();
-        assert_eq!(map.resolution(), 4);
-        for j in 1..3 {
-            let b = texel(&map, 0, 2, j).m1;
-            assert!((b[0] - 160.0 / 255.0).abs() < 1e-6 && b[1] == 0.0, "{b:?}");
-        }
-        let bytes = std::fs::read(&good).unwrap();
-        let truncated = dir.join("truncated.png");
-        std::fs::write(&truncated, &bytes[..bytes.len() / 2]).unwrap();
-        let text = dir.join("text.png");
-        std::fs::write(&text, "not an image").unwrap();
-        let wide = dir.join("wide.png");
-        image::GrayImage::new(4, 2).save(&wide).unwrap();
-        for (path, name) in [
-            (truncated, "truncated.png"),
-            (text, "text.png"),
-            (wide, "wide.png"),
-            (dir.join("missing.png"), "missing.png"),
-        ] {
-            let err = load(&path).unwrap_err();
-            assert!(err.contains(name), "{err}");
-        }
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     /// fine_normal against the normal of the displaced surface S = P + H n (n = the hit's

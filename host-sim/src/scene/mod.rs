@@ -6,6 +6,7 @@ pub mod cubeface;
 pub mod differential;
 pub mod envmap;
 pub mod file;
+pub mod heights;
 pub mod hit;
 pub mod mesh;
 pub mod pattern;

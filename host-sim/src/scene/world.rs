@@ -3,12 +3,13 @@
 
 use crate::imaging::ToneMap;
 use crate::numeric::fragment::FragmentF64;
-use crate::scene::bump::{self, BumpMap, BumpSource};
+use crate::scene::bump::BumpMap;
 use crate::scene::camera::Camera;
 use crate::scene::differential::pixel_derivatives;
 use crate::scene::envmap::CubeMap;
 use crate::scene::file;
 use crate::scene::file::{BumpSourceSpec, EnvironmentContent, ObjectSpec, Scene};
+use crate::scene::heights::{self, BumpSource};
 use crate::scene::hit::Hit;
 use crate::scene::mesh::load_obj;
 use crate::scene::pattern::Pattern;
@@ -107,7 +108,7 @@ pub fn build(scene: Scene, downscale: u32) -> Result<World, String> {
                     BumpSource::HeightMap { path: scene.resolve(path), height_scale: height_scale.0 }
                 }
             };
-            Some(bump::build(&source, b.resolution.0, b.texel_size.0)?)
+            Some(heights::build(&source, b.resolution.0, b.texel_size.0)?)
         }
     };
     let (env, tone_map) = match &scene.environment.map {
