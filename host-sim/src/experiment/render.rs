@@ -6,7 +6,9 @@ use crate::imaging::Image;
 use crate::numeric::formats::{self, Format, TableMode};
 use crate::numeric::fragment::FootprintF64;
 use crate::numeric::reference;
+use crate::scene::cubeface::face_uv;
 use crate::scene::hit::Hit;
+use crate::scene::shading;
 use crate::scene::shapes::intersect;
 use crate::scene::world::{Params, World};
 use footprint_core::Face;
@@ -104,7 +106,7 @@ pub const BACKGROUND: [f32; 3] = [0.18, 0.18, 0.18];
 
 /// The reflected ray of eq. 4 (world frame, before the cube's rotation).
 fn reflected(v: DVec3, n: DVec3) -> DVec3 {
-    reference::reflect(v, n)
+    shading::reflect(v, n)
 }
 
 /// The ray in the cube's frame.
@@ -114,7 +116,7 @@ fn to_cube(world: &World, r: DVec3) -> DVec3 {
 
 /// The colour of a footprint: the mean of its N trilinear probes.
 fn shade(world: &World, fp: &FootprintF64) -> [f32; 3] {
-    let probes = reference::probes(fp);
+    let probes = shading::probes(fp);
     let mut sum = [0.0f32; 3];
     for (face, uv) in &probes {
         let c = world.env.trilinear(*face, *uv, fp.lod);
@@ -290,7 +292,7 @@ pub struct GpuFootprint {
 
 /// The GPU peer's footprint for reflected vector `r` with quad differences `dr_dx`, `dr_dy`.
 pub fn gpu_footprint(r: DVec3, dr_dx: DVec3, dr_dy: DVec3, face_size: u32, max_aniso: u32) -> GpuFootprint {
-    let (face, uv, _) = reference::select_face(r);
+    let (face, uv) = face_uv(r);
     let axes = Face::from_code(face).unwrap_or(Face::PosZ).axes();
     let ma = r[axes.major].abs().max(1e-300);
     let sign_m = if r[axes.major] < 0.0 { -1.0 } else { 1.0 };
@@ -321,10 +323,7 @@ fn gpu_frame(world: &World) -> Vec<PixelOut> {
     let rays: Vec<Option<DVec3>> = per_pixel(world, |x, y| {
         world.fragment(x, y, &params).map(|(f, _)| {
             let n = match (&f.bump, world.effects.bump) {
-                (Some(b), true) => {
-                    let (e1, e2, _) = reference::local_frame(f.n, b.h);
-                    reference::perturbed_normal(f.n, e1, e2, b.b)
-                }
+                (Some(b), true) => shading::bumped_normal(f.n, b),
                 _ => f.n,
             };
             to_cube(world, reflected(f.v, n))

@@ -18,8 +18,8 @@
 //! factors d.
 
 use crate::numeric::fragment::BumpF64;
-use crate::numeric::reference::{local_frame, perturbed_normal};
 use crate::scene::hit::Hit;
+use crate::scene::shading::{bump_frame, perturbed_normal};
 use glam::{DMat2, DVec2, DVec3};
 
 /// The largest accepted resolution (texels per side).
@@ -173,7 +173,7 @@ impl BumpMap {
     pub fn fine_normal(&self, hit: &Hit) -> DVec3 {
         let s = Surface::at(hit);
         let b = s.a * DVec2::from(self.bilinear(0, hit.uv).m1);
-        perturbed_normal(hit.normal, s.e1, s.e2, b.to_array())
+        perturbed_normal(hit.normal, [s.e1, s.e2], b.to_array())
     }
 }
 
@@ -187,7 +187,7 @@ struct Surface {
 
 impl Surface {
     fn at(hit: &Hit) -> Surface {
-        let (e1, e2, _) = local_frame(hit.normal, hit.dp_du);
+        let [e1, e2] = bump_frame(hit.normal, hit.dp_du);
         let e = DMat2::from_cols(
             DVec2::new(e1.dot(hit.dp_du), e2.dot(hit.dp_du)),
             DVec2::new(e1.dot(hit.dp_dv), e2.dot(hit.dp_dv)),

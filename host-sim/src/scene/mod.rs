@@ -11,5 +11,6 @@ pub mod hit;
 pub mod mesh;
 pub mod pattern;
 mod roots;
+pub mod shading;
 pub mod shapes;
 pub mod world;
