@@ -277,29 +277,6 @@ fn unscaled_footprint(frag: &FragmentF64) -> FootprintF64 {
     FootprintF64 { face, uv, k, axes, major, probes, lod, flags: flags.0 }
 }
 
-/// Step 10: the N probes `centre + (k + 1/2 - N/2) (2 lambda1/N) r1`, k = 0..N-1; a probe
-/// outside [-1, 1]^2 continues on the neighbouring face through the inverse of section 1,
-/// `r = sign(ma) e_m + s_i u e_i + s_j v e_j`, and a new face selection.
-pub fn probes(fp: &FootprintF64) -> Vec<(u8, [f64; 2])> {
-    let n = f64::from(fp.probes);
-    let (m, i, si, j, sj) = face_row(fp.face);
-    (0..fp.probes)
-        .map(|k| {
-            let t = (f64::from(k) + 0.5 - n / 2.0) * 2.0 * fp.axes[0] / n;
-            let uv = [fp.uv[0] + t * fp.major[0], fp.uv[1] + t * fp.major[1]];
-            if uv[0].abs() <= 1.0 && uv[1].abs() <= 1.0 {
-                return (fp.face, uv);
-            }
-            let mut r = DVec3::ZERO;
-            r[m] = if fp.face % 2 == 0 { 1.0 } else { -1.0 };
-            r[i] = si * uv[0];
-            r[j] = sj * uv[1];
-            let (face, uv, _) = select_face(r);
-            (face, uv)
-        })
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -416,7 +393,7 @@ mod tests {
     }
 
     #[test]
-    fn face_tie_and_probes_across_the_edge() {
+    fn face_tie_at_the_edge() {
         // v_r = (64, 0, 64): |x| = |z|, z wins; D = diag(4, -1)/64 by hand, L = (16, 4) texels.
         let mut f = FragmentF64::new(DVec3::new(64.0, 0.0, -64.0), DVec3::Z);
         f.dv_dx = DVec3::new(4.0, 0.0, 0.0);
@@ -424,12 +401,6 @@ mod tests {
         assert_eq!((fp.face, fp.uv, fp.flags), (4, [1.0, 0.0], Flags::FACE_TIE.0));
         assert_eq!((fp.k, fp.axes, fp.major), ([1.0 / 256.0, 0.0, 1.0 / 4096.0], [1.0 / 16.0, 1.0 / 64.0], [1.0, 0.0]));
         assert_eq!((fp.probes, fp.lod), (4, 2.0));
-        // Probes at u = 1 + (k - 3/2)/32; the outer two continue on +x at u = -1/|1 + t|.
-        let p = probes(&fp);
-        let want = [(4, 1.0 - 3.0 / 64.0), (4, 1.0 - 1.0 / 64.0), (0, -64.0 / 65.0), (0, -64.0 / 67.0)];
-        for ((face, uv), (wf, wu)) in p.iter().zip(want) {
-            assert!(*face == wf && close(uv[0], wu, 1e-15) && uv[1] == 0.0, "{p:?}");
-        }
     }
 
     #[test]
