@@ -92,10 +92,7 @@ impl Camera {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn close(a: DVec3, b: DVec3, tol: f64) -> bool {
-        (a - b).length() <= tol
-    }
+    use crate::scene::testing::close;
 
     #[test]
     fn camera_rays_and_projection() {

@@ -43,20 +43,10 @@ pub fn face_dir(face: u8, uv: [f64; 2]) -> DVec3 {
     r
 }
 
-/// Directions spread over the sphere (a Fibonacci spiral), for tests.
-#[cfg(test)]
-pub(super) fn spiral(n: usize) -> impl Iterator<Item = DVec3> {
-    (0..n).map(move |i| {
-        let y = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
-        let phi = i as f64 * 2.399_963_229_728_653;
-        let r = (1.0 - y * y).sqrt();
-        DVec3::new(r * phi.cos(), y, r * phi.sin())
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::testing::spiral;
 
     #[test]
     fn face_uv_table() {

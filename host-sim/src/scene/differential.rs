@@ -79,16 +79,8 @@ pub fn pixel_derivatives(
 mod tests {
     use super::*;
     use crate::numeric::reference::{reflect, reflected_derivative};
-    use crate::scene::mesh::Mesh;
-    use crate::scene::shapes::{intersect, tessellate_torus};
-
-    fn camera(eye: DVec3, target: DVec3) -> Camera {
-        Camera::look_at(32, 24, 40.0, eye, target, DVec3::Y).unwrap()
-    }
-
-    fn close(a: DVec3, b: DVec3, tol: f64) -> bool {
-        (a - b).length() <= tol
-    }
+    use crate::scene::shapes::intersect;
+    use crate::scene::testing::{camera, close, torus_mesh};
 
     /// Central differences of intersect() at sub-pixel neighbours against pixel_derivatives
     /// over a grid of pixels; returns how many pixels were checked.
@@ -215,11 +207,6 @@ mod tests {
                 }
             }
         }
-    }
-
-    fn torus_mesh(segments: u32, rings: u32) -> Mesh {
-        let axis = DVec3::new(0.1, 1.0, 0.3).normalize();
-        tessellate_torus(DVec3::ZERO, axis, 1.0, 0.35, segments, rings)
     }
 
     #[test]

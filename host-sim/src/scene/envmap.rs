@@ -302,7 +302,7 @@ impl CubeMap {
 mod tests {
     use super::*;
     use crate::imaging::write_png_rgb8;
-    use crate::scene::cubeface::spiral;
+    use crate::scene::testing::spiral;
     use std::fs;
     use std::path::PathBuf;
 

@@ -295,21 +295,8 @@ pub fn load_obj(path: impl AsRef<Path>) -> Result<Mesh, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::camera::Camera;
-    use crate::scene::shapes::{intersect, tessellate_torus, Shape};
-
-    fn camera(eye: DVec3, target: DVec3) -> Camera {
-        Camera::look_at(32, 24, 40.0, eye, target, DVec3::Y).unwrap()
-    }
-
-    fn close(a: DVec3, b: DVec3, tol: f64) -> bool {
-        (a - b).length() <= tol
-    }
-
-    fn torus_mesh(segments: u32, rings: u32) -> Mesh {
-        let axis = DVec3::new(0.1, 1.0, 0.3).normalize();
-        tessellate_torus(DVec3::ZERO, axis, 1.0, 0.35, segments, rings)
-    }
+    use crate::scene::shapes::{intersect, Shape};
+    use crate::scene::testing::{camera, close, torus_mesh};
 
     #[test]
     fn bvh_agrees_with_brute_force_and_the_analytic_torus() {

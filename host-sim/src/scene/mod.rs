@@ -13,4 +13,6 @@ pub mod pattern;
 mod roots;
 pub mod shading;
 pub mod shapes;
+#[cfg(test)]
+mod testing;
 pub mod world;

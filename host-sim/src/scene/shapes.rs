@@ -322,10 +322,7 @@ pub fn tessellate_sphere(centre: DVec3, radius: f64, segments: u32, rings: u32) 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn close(a: DVec3, b: DVec3, tol: f64) -> bool {
-        (a - b).length() <= tol
-    }
+    use crate::scene::testing::close;
 
     #[test]
     fn sphere_hit_by_hand() {
