@@ -6,6 +6,15 @@
 use footprint_core::Face;
 use glam::DVec3;
 
+/// `x` with the table's sign `sign` (+1 or -1).
+fn signed(x: f64, sign: i8) -> f64 {
+    if sign < 0 {
+        -x
+    } else {
+        x
+    }
+}
+
 /// The face and face coordinates (u, v) in [-1, 1] of direction `dir` (method.md section 1:
 /// major axis the largest |component|, ties z over y over x; `u = sc/|ma|`, `v = tc/|ma|`
 /// with sc and tc read by [`Face::axes`]). A zero or non-finite `dir` gives face +z,
@@ -24,7 +33,7 @@ pub fn face_uv(dir: DVec3) -> (u8, [f64; 2]) {
     };
     let face = Face::from_major(major, dir[major] < 0.0);
     let axes = face.axes();
-    let coord = |axis: usize, sign: i8| f64::from(sign) * dir[axis] / a[major];
+    let coord = |axis: usize, sign: i8| signed(dir[axis], sign) / a[major];
     (face.code(), [coord(axes.s_axis, axes.s_sign), coord(axes.t_axis, axes.t_sign)])
 }
 
@@ -38,8 +47,8 @@ pub fn face_dir(face: u8, uv: [f64; 2]) -> DVec3 {
     let axes = face.axes();
     let mut r = DVec3::ZERO;
     r[axes.major] = if face.is_negative() { -1.0 } else { 1.0 };
-    r[axes.s_axis] = f64::from(axes.s_sign) * uv[0];
-    r[axes.t_axis] = f64::from(axes.t_sign) * uv[1];
+    r[axes.s_axis] = signed(uv[0], axes.s_sign);
+    r[axes.t_axis] = signed(uv[1], axes.t_sign);
     r
 }
 
