@@ -25,15 +25,10 @@ pub fn bump_frame(n_i: DVec3, h: DVec3) -> [DVec3; 2] {
     let n = n_i.normalize_or_zero();
     let east = h.cross(n);
     let east = if east.length_squared() <= FALLBACK * h.length_squared() * n.length_squared() {
-        let a = n.abs();
-        let axis = if a.x <= a.y && a.x <= a.z {
-            DVec3::X
-        } else if a.y <= a.z {
-            DVec3::Y
-        } else {
-            DVec3::Z
-        };
-        axis.cross(n)
+        // The axis of n's smallest |component|; of equals, the first (x over y over z).
+        let a = n.abs().to_array();
+        let smallest = (1..3).fold(0, |k, i| if a[i] < a[k] { i } else { k });
+        DVec3::AXES[smallest].cross(n)
     } else {
         east
     };
@@ -73,10 +68,10 @@ pub fn probes(fp: &FootprintF64) -> Vec<(u8, [f64; 2])> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn close(a: DVec3, b: DVec3, tol: f64) -> bool {
-        (a - b).length() <= tol
-    }
+    use crate::numeric::reference;
+    use crate::scene::testing::close;
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64;
 
     #[test]
     fn reflection_is_the_mirror_law() {
@@ -132,6 +127,30 @@ mod tests {
         let want = [(4, 1.0 - 3.0 / 64.0), (4, 1.0 - 1.0 / 64.0), (0, -64.0 / 65.0), (0, -64.0 / 67.0)];
         for ((face, uv), (wf, wu)) in p.iter().zip(want) {
             assert!(*face == wf && (uv[0] - wu).abs() <= 1e-15 && uv[1] == 0.0, "{p:?}");
+        }
+    }
+
+    /// The renderer's math and the f64 reference's, written apart, agree on random inputs.
+    #[test]
+    fn agrees_with_the_reference() {
+        let mut rng = Pcg64::seed_from_u64(7);
+        let mut vec =
+            || DVec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+        for _ in 0..10_000 {
+            let (v, n, h) = (vec(), vec(), vec());
+            let b = [v.x * 0.3, h.y * 0.3];
+            let r = reflect(v, n);
+            assert!(close(r, reference::reflect(v, n), 1e-12 * r.length()));
+            let (e1, e2, _) = reference::local_frame(n, h);
+            let [f1, f2] = bump_frame(n, h);
+            assert!(close(f1, e1, 1e-12) && close(f2, e2, 1e-12));
+            let m = perturbed_normal(n, [f1, f2], b);
+            assert!(close(m, reference::perturbed_normal(n, e1, e2, b), 1e-12 * m.length()));
+        }
+        for n in [DVec3::Z, DVec3::new(0.0, 2.0, 0.0), DVec3::new(1.0, 1.0, 1.0), DVec3::new(-3.0, 0.0, 3.0)] {
+            let (e1, e2, fallback) = reference::local_frame(n, n);
+            assert!(fallback);
+            assert_eq!(bump_frame(n, n), [e1, e2]);
         }
     }
 }
