@@ -2,16 +2,19 @@
 // outputs bit for bit (4-state: an X or Z output is a mismatch) and ends with the line
 // "N passed, M failed" and $fatal on any mismatch.
 //
-// The including module declares, before `include "tb_common.vh"`:
+// The including module (a bench `footprint vectors` writes, tb_<file>.v) declares, before
+// `include "tb_common.vh"`:
 //   parameter WB, NVEC (vector count, from the manifest: never an X sentinel), VECTORS (path)
-//   localparam NF (fields per vector)
-// and then, per vector i: drives its inputs from w(k) / e(k), waits #1, calls
+//   localparam NF (fields per vector: its header fields_<file>.vh)
+// and then, per vector i: drives its inputs from w(k) / word(k), waits #1, calls
 // check("name", k, actual) for every output field, and next_vector; at the end report.
-// STANDALONE = 0 runs the testbench inside a suite (hdl-tests/run): report then raises done
-// instead of ending the simulation, and a failure is only its closing line (no $fatal).
+// STANDALONE = 0 runs the testbench inside a suite (tb_vectors.v, hdl-tests/run): report
+// then raises done (and ok if every vector passed) instead of ending the simulation, and a
+// failure is only its closing line (no $fatal).
 
 parameter STANDALONE = 1;
 reg done = 0;
+reg ok = 0;
 
 reg [63:0] mem [0:NVEC*NF-1];
 integer i;
@@ -73,6 +76,7 @@ task report;
         // counted as wholly failed): there the closing line is the verdict hdl-tests/run reads.
         if (STANDALONE && (failed != 0 || passed != NVEC))
             $fatal(1, "%0s: %0d of %0d vectors failed", VECTORS, failed, NVEC);
+        ok = failed == 0 && passed == NVEC;
         done = 1;
         if (STANDALONE) $finish;
     end

@@ -1,0 +1,109 @@
+//! Writing a vector set: per file its `.hex` vectors, its Verilog header and bench
+//! ([`bench`](super::bench)), the set's top, and `manifest.json`, all from the field tables.
+
+use super::bench::{self, SetParameters, SET_TOP};
+use super::fields::{Kind, EXP_BITS};
+use super::record::Exported;
+use super::{Options, UNIT, UNIT_LATENCY, UNREACHABLE};
+use crate::imaging::write_atomic;
+use footprint_core::{EffectSet, Face, Flags, StageKind};
+use serde_json::{json, Value};
+use std::collections::BTreeMap;
+
+/// The revision of the working tree the vectors came from (`-dirty` with local changes).
+fn git_revision() -> String {
+    let git = |args: &[&str]| {
+        std::process::Command::new("git")
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    match (git(&["rev-parse", "HEAD"]), git(&["status", "--porcelain"])) {
+        (Some(rev), Some(status)) if !status.is_empty() => format!("{rev}-dirty"),
+        (Some(rev), _) => rev,
+        _ => "unknown".into(),
+    }
+}
+
+/// Writes the set into `opts.out`: each file's vectors, header and bench, the set's top, the
+/// manifest (last: a folder with a manifest is a whole set).
+pub(super) fn write(exported: &Exported, opts: &Options, effects: EffectSet, origin: &Value) -> Result<(), String> {
+    let Exported { export: ex, word_bits, points: [m, t, p], constants } = exported;
+    let out = &opts.out;
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let revision = git_revision();
+    let entries = opts.table.entries().unwrap_or(0);
+    let set = SetParameters { word_bits: *word_bits as u32, effects, entries, latency: UNIT_LATENCY };
+    let put = |name: &str, text: &str| write_atomic(&out.join(name), text.as_bytes());
+    let (mut files, mut benches) = (Vec::new(), Vec::new());
+    for (stage, file) in &ex.stages {
+        let names: Vec<&str> = file.fields.iter().map(|f| f.name.as_str()).collect();
+        let mut text = format!(
+            "// footprint vectors: stage {stage}, format {} (WB {word_bits}, M {m}), table {}, {} vectors\n\
+             // git {revision}; fields (inputs, then outputs): {}\n",
+            opts.format.name(),
+            opts.table,
+            file.count,
+            names.join(" ")
+        );
+        text.push_str(&file.lines);
+        let name = format!("{stage}.hex");
+        put(&name, &text)?;
+        let (header, tb) = (format!("fields_{stage}.vh"), format!("tb_{stage}.v"));
+        put(&header, &bench::header(stage, &file.fields)?)?;
+        put(&tb, &bench::bench(stage, &file.fields)?)?;
+        let parameters = bench::parameters(stage, &set);
+        let flags: BTreeMap<&str, usize> =
+            Flags::ALL.iter().enumerate().map(|(b, (_, n))| (*n, file.flags[b])).collect();
+        let has_faces = file.fields.iter().any(|f| f.kind == Kind::Face && !f.input);
+        let faces: BTreeMap<&str, usize> =
+            Face::ALL.iter().map(|f| (f.name(), file.faces[f.code() as usize])).collect();
+        let has_bins = file.bins.iter().any(|c| *c > 0);
+        files.push(json!({
+            "stage": stage,
+            "file": name,
+            "vectors": file.count,
+            "fields_per_vector": file.fields.len(),
+            "fields": file.fields.iter().map(|f| f.manifest(*m, *p)).collect::<Vec<_>>(),
+            "flags": flags,
+            "saturated": file.flags[0],
+            "faces": if has_faces { json!(faces) } else { Value::Null },
+            "table_bins": if has_bins { json!(file.bins) } else { Value::Null },
+            "module": format!("fp_{stage}"),
+            "parameters": parameters.iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
+            "header": header,
+            "bench": tb,
+        }));
+        benches.push((*stage, file.count, parameters));
+    }
+    let top = format!("{SET_TOP}.v");
+    put(&top, &bench::set_top(&benches))?;
+    let manifest = json!({
+        "generator": "footprint vectors",
+        "git_revision": revision,
+        "format": opts.format.name(),
+        "pipeline": "mixed (decision 39)",
+        "word_bits": word_bits,
+        "accumulator_bits": 2 * word_bits,
+        "mantissa_frac": m,
+        "wide_frac": t,
+        "plain_frac": p,
+        "exponent_bits": EXP_BITS,
+        "table": constants,
+        "effects": effects.names().collect::<Vec<_>>(),
+        "source": origin,
+        "fragments": ex.fragments,
+        "unrepresentable": ex.unrepresentable,
+        "unreachable_flags": UNREACHABLE,
+        "unit_latency_cycles": UNIT_LATENCY,
+        "files": files,
+        "stages": StageKind::ALL.map(StageKind::name),
+        "unit": UNIT,
+        "set_bench": top,
+    });
+    let text = serde_json::to_string_pretty(&manifest).map_err(|e| e.to_string())? + "\n";
+    put("manifest.json", &text)
+}
