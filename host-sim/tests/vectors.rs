@@ -1,7 +1,9 @@
-//! `footprint vectors` and `eval --trace`: the files follow hdl-tests/INTERFACE.md (fields
-//! listed here by hand from that document), hand-computed values, the effect set decides
-//! the stages, bad flags are errors that write nothing.
+//! `footprint vectors` and `eval --trace`: the files follow hdl-tests/INTERFACE.md, the
+//! generated Verilog headers, benches and set top agree with the manifest's field lists (the
+//! one field table writes them all), hand-computed values, the effect set decides the stages,
+//! bad flags are errors that write nothing.
 
+use footprint_core::StageKind;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -30,86 +32,6 @@ fn manifest(out: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap()
 }
 
-fn block(name: &str, n: usize) -> Vec<String> {
-    let mut v = mantissas(name, n);
-    v.push(format!("{name}.e"));
-    v
-}
-
-fn mantissas(name: &str, n: usize) -> Vec<String> {
-    if n == 1 {
-        vec![format!("{name}.m")]
-    } else {
-        (0..n).map(|i| format!("{name}.m{i}")).collect()
-    }
-}
-
-fn words(name: &str, n: usize) -> Vec<String> {
-    (0..n).map(|i| format!("{name}.{i}")).collect()
-}
-
-fn names(names: &[&str]) -> Vec<String> {
-    names.iter().map(|s| s.to_string()).collect()
-}
-
-/// The field list of each stage, written from hdl-tests/INTERFACE.md.
-fn interface(stage: &str) -> Vec<String> {
-    let flags = names(&["flags"]);
-    let parts: Vec<Vec<String>> = match stage {
-        "frame" => vec![mantissas("n", 3), mantissas("h", 3), words("e1", 3), words("e2", 3), names(&["n_len"]), flags],
-        "normal" => {
-            vec![mantissas("n", 3), words("e1", 3), words("e2", 3), names(&["n_len"]), block("b", 2), block("n_mod", 3)]
-        }
-        "reflect" => vec![mantissas("v", 3), block("n", 3), block("ray", 3), names(&["nn", "vn"]), flags],
-        "derivative" => {
-            vec![mantissas("v", 3), block("dv", 3), block("n", 3), block("dn", 3), names(&["nn", "vn"]), block("dr", 3)]
-        }
-        "bump_derivative" => vec![mantissas("v", 3), block("n", 3), words("w", 3), names(&["vn"]), block("dr", 3)],
-        "rotate" => vec![words("a", 9), block("x", 3), block("y", 3)],
-        "face" => vec![block("ray", 3), names(&["face"]), words("uv", 2), names(&["inv", "inv_e"]), flags],
-        "project" => vec![names(&["face"]), words("uv", 2), block("x", 3), block("y", 2)],
-        "jacobian" => vec![names(&["face"]), words("uv", 2), words("a", 9), words("p", 6)],
-        "transform" => vec![words("p", 6), block("x", 3), block("y", 2)],
-        "factor" => vec![
-            names(&["inv", "inv_e"]),
-            block("d0", 2),
-            block("d1", 2),
-            block("rho", 1),
-            block("me0", 2),
-            block("me1", 2),
-            block("rough", 3),
-            names(&["n_len"]),
-            block("f", 8),
-        ],
-        "eigen" => vec![block("f", 8), block("k", 3), block("l1sq", 1), block("l2sq", 1), words("major", 2), flags],
-        "assembly" => vec![
-            block("l1sq", 1),
-            block("l2sq", 1),
-            words("major", 2),
-            names(&["fs", "ma"]),
-            block("axes", 2),
-            names(&["probes_log2", "lod"]),
-            words("step", 2),
-            flags,
-        ],
-        "unit" => {
-            let mut inputs: Vec<Vec<String>> =
-                ["v", "dv_dx", "dv_dy", "n", "dn_dx", "dn_dy", "h"].iter().map(|n| block(n, 3)).collect();
-            inputs.extend([
-                block("b", 2),
-                block("rough", 3),
-                words("a", 9),
-                names(&["face_size_log2", "max_aniso_log2"]),
-            ]);
-            inputs.extend([block("rho", 1), names(&["face"]), words("uv", 2), block("k", 3), block("axes", 2)]);
-            inputs.extend([words("major", 2), names(&["probes_log2", "lod"]), words("step", 2), flags]);
-            inputs
-        }
-        other => panic!("stage {other} is not in INTERFACE.md"),
-    };
-    parts.concat()
-}
-
 #[test]
 fn files_follow_the_interface() {
     let (code, err, out) = vectors("interface", &["--random", "300", "--seed", "3", "--hard"]);
@@ -120,27 +42,27 @@ fn files_follow_the_interface() {
     assert_eq!(m["mantissa_frac"], 30);
     let files = m["files"].as_array().unwrap();
     let stages: Vec<&str> = files.iter().map(|f| f["stage"].as_str().unwrap()).collect();
-    let mut all = vec![
-        "assembly",
-        "bump_derivative",
-        "derivative",
-        "eigen",
-        "face",
-        "factor",
-        "frame",
-        "jacobian",
-        "normal",
-        "reflect",
-        "rotate",
-        "transform",
-        "unit",
-    ];
+    // The core's vocabulary, as the manifest passes it on to the scripts.
+    let vocabulary: Vec<&str> = StageKind::ALL.iter().map(|s| s.name()).collect();
+    assert_eq!(m["stages"], serde_json::json!(vocabulary));
+    assert_eq!(m["unit"], "unit");
+    // Without rotation `project` takes the derivatives to the face; with it `jacobian` and
+    // `transform` do.
+    let mut all: Vec<&str> = vocabulary.into_iter().filter(|s| *s != "project").chain(["unit"]).collect();
     all.sort();
     assert_eq!(stages, all, "the full effect set has every stage");
     for f in files {
         let stage = f["stage"].as_str().unwrap();
-        let names: Vec<&str> = f["fields"].as_array().unwrap().iter().map(|x| x["name"].as_str().unwrap()).collect();
-        assert_eq!(names, interface(stage), "{stage}");
+        let fields = f["fields"].as_array().unwrap();
+        assert_eq!(fields.len() as u64, f["fields_per_vector"].as_u64().unwrap(), "{stage}");
+        let names: Vec<&str> = fields.iter().map(|x| x["name"].as_str().unwrap()).collect();
+        let unique: std::collections::BTreeSet<&str> = names.iter().copied().collect();
+        assert_eq!(unique.len(), names.len(), "{stage}: field names are unique");
+        let inputs = fields.iter().take_while(|x| x["direction"] == "input").count();
+        assert!(
+            inputs > 0 && fields[inputs..].iter().all(|x| x["direction"] == "output"),
+            "{stage}: inputs, then outputs"
+        );
         let widths: Vec<usize> =
             f["fields"].as_array().unwrap().iter().map(|x| x["width"].as_u64().unwrap() as usize).collect();
         let text = std::fs::read_to_string(out.join(f["file"].as_str().unwrap())).unwrap();
@@ -165,13 +87,121 @@ fn files_follow_the_interface() {
     assert_eq!(count("transform"), 4 * count("face"));
 }
 
-/// Reflect vectors whose ray is zero (fields 7-9, ray.m0-2): no derivative follows them.
+/// Reflect vectors whose ray is zero (ray.m0-2): no derivative follows them.
 fn degenerate_reflections(out: &Path) -> u64 {
+    let m = manifest(out);
+    let reflect = m["files"].as_array().unwrap().iter().find(|f| f["stage"] == "reflect").unwrap();
+    let ray: Vec<usize> = ["ray.m0", "ray.m1", "ray.m2"]
+        .iter()
+        .map(|n| reflect["fields"].as_array().unwrap().iter().position(|x| x["name"] == *n).unwrap())
+        .collect();
     let text = std::fs::read_to_string(out.join("reflect.hex")).unwrap();
     text.lines()
         .filter(|l| !l.starts_with("//"))
-        .filter(|l| l.split(' ').skip(7).take(3).all(|w| u64::from_str_radix(w, 16).unwrap() == 0))
+        .filter(|l| {
+            let w: Vec<&str> = l.split(' ').collect();
+            ray.iter().all(|k| u64::from_str_radix(w[*k], 16).unwrap() == 0)
+        })
         .count() as u64
+}
+
+/// The header's name of a field (`ray.m0`: `RAY_M0`).
+fn ident(name: &str) -> String {
+    name.to_uppercase().replace('.', "_")
+}
+
+/// The generated Verilog of a set against its manifest: each header gives every field's index
+/// and width and the field count; each bench includes its header, instantiates its module with
+/// the manifest's parameters and connects every port by name, drives every input field and
+/// checks every output field once; the set's top runs every bench with the file's parameters
+/// and vector count. Returns each file's header and bench text.
+fn check_verilog(out: &Path) -> std::collections::BTreeMap<String, (String, String)> {
+    let m = manifest(out);
+    let word_bits = m["word_bits"].as_u64().unwrap();
+    let read = |name: &str| std::fs::read_to_string(out.join(name)).unwrap();
+    let top = read(m["set_bench"].as_str().unwrap());
+    let mut texts = std::collections::BTreeMap::new();
+    for f in m["files"].as_array().unwrap() {
+        let stage = f["stage"].as_str().unwrap();
+        let fields = f["fields"].as_array().unwrap();
+        let (header, bench) = (read(f["header"].as_str().unwrap()), read(f["bench"].as_str().unwrap()));
+        assert_eq!(f["header"], format!("fields_{stage}.vh"));
+        assert_eq!(f["module"], format!("fp_{stage}"));
+        // Header: `localparam integer F_<X> = k, W_<X> = w;` per field, in order, and NF.
+        assert!(header.contains(&format!("localparam integer NF = {};", fields.len())), "{stage}");
+        let decls: Vec<(String, usize, String)> = header
+            .lines()
+            .filter_map(|l| l.strip_prefix("localparam integer F_"))
+            .map(|l| {
+                let decl = l.split(';').next().unwrap();
+                let (f_part, w_part) = decl.split_once(", W_").unwrap();
+                let (id, k) = f_part.split_once(" = ").unwrap();
+                let (wid, w) = w_part.split_once(" = ").unwrap();
+                assert_eq!(id, wid, "{stage}: {l}");
+                (id.to_string(), k.parse().unwrap(), w.to_string())
+            })
+            .collect();
+        assert_eq!(decls.len(), fields.len(), "{stage}: one index per field");
+        for (k, (x, (id, index, width))) in fields.iter().zip(&decls).enumerate() {
+            let name = x["name"].as_str().unwrap();
+            assert_eq!((id.as_str(), *index), (ident(name).as_str(), k), "{stage}: {name}");
+            let word = !x["frac_bits"].is_null() && x["width"] == word_bits;
+            let want = if word { "WB".to_string() } else { x["width"].to_string() };
+            assert_eq!(*width, want, "{stage}: {name}");
+            // Bench: an input is driven from its field, an output field checked once.
+            let used = if x["direction"] == "input" {
+                bench.matches(&format!("(F_{id})")).count()
+            } else {
+                bench.matches(&format!("check(\"{name}\", F_{id}, ")).count()
+            };
+            assert_eq!(used, 1, "{stage}: {name} in its bench");
+        }
+        assert!(bench.contains(&format!("module tb_{stage};")), "{stage}");
+        assert!(bench.contains(&format!("`include \"fields_{stage}.vh\"")), "{stage}");
+        let ports: std::collections::BTreeSet<&str> = fields.iter().map(|x| x["port"].as_str().unwrap()).collect();
+        for port in &ports {
+            assert!(bench.contains(&format!("        .{port}(")), "{stage}: port {port} connected by name");
+        }
+        let params = f["parameters"].as_object().unwrap();
+        let module: Vec<String> = params.keys().filter(|k| *k != "LATENCY").map(|k| format!(".{k}({k})")).collect();
+        assert!(bench.contains(&format!("fp_{stage} #({}) dut (", module.join(", "))), "{stage}");
+        // The set's top: this file's bench with the set's parameters and the vector count.
+        let values: Vec<String> = params.iter().map(|(k, v)| format!(".{k}({v})")).collect();
+        let instance = format!(
+            "tb_{stage} #({}, .NVEC({}), .VECTORS(\"{}\"), .STANDALONE(0)) t_{stage} ();",
+            values.join(", "),
+            f["vectors"],
+            f["file"].as_str().unwrap()
+        );
+        assert!(top.contains(&instance), "{stage}: {instance}");
+        texts.insert(stage.to_string(), (header, bench));
+    }
+    assert_eq!(top.matches(".STANDALONE(0)").count(), texts.len(), "every file, once");
+    texts
+}
+
+/// The headers and benches follow the manifest in every format and effect set, and are the
+/// same text in each (the parameters differ, given by the set's top): one bench per file
+/// reads every set.
+#[test]
+fn verilog_follows_the_manifest() {
+    let (code, err, full) = vectors("verilog-full", &["--random", "40", "--seed", "3", "--hard"]);
+    assert_eq!(code, 0, "{err}");
+    let args = ["--random", "40", "--effects", "aperture", "--format", "fx16", "--table", "16"];
+    let (code, err, small) = vectors("verilog-small", &args);
+    assert_eq!(code, 0, "{err}");
+    let (a, b) = (check_verilog(&full), check_verilog(&small));
+    assert!(b.contains_key("project"), "the set without rotation has project");
+    for (stage, text) in &b {
+        if let Some(other) = a.get(stage) {
+            assert_eq!(text, other, "{stage}: the same header and bench in both sets");
+        }
+    }
+    let p = manifest(&small)["files"].as_array().unwrap().iter().find(|f| f["stage"] == "unit").unwrap().clone();
+    assert_eq!(
+        p["parameters"],
+        serde_json::json!({"WB": 16, "CURVATURE": 0, "BUMP": 0, "ROTATION": 0, "T": 16, "LATENCY": 1})
+    );
 }
 
 #[test]
