@@ -176,16 +176,9 @@ pub(super) struct Vector {
 }
 
 impl Vector {
-    fn push(
-        &mut self,
-        name: String,
-        port: &str,
-        input: bool,
-        kind: Kind,
-        width: u32,
-        point: Option<Point>,
-        value: i128,
-    ) {
+    /// A field of `shape` (kind, width, point) and its value.
+    fn push(&mut self, name: String, port: &str, input: bool, shape: (Kind, u32, Option<Point>), value: i128) {
+        let (kind, width, point) = shape;
         self.fields.push(Field { name, port: port.to_string(), input, kind, width, point });
         self.values.push(value);
     }
@@ -196,9 +189,7 @@ impl Vector {
             format!("{name}.e"),
             &format!("{name}_e"),
             input,
-            Kind::Exponent,
-            EXP_BITS,
-            None,
+            (Kind::Exponent, EXP_BITS, None),
             b.exponent() as i128,
         );
         self
@@ -209,39 +200,39 @@ impl Vector {
         let port = format!("{name}_m");
         for (i, x) in m.iter().enumerate() {
             let field = if m.len() == 1 { format!("{name}.m") } else { format!("{name}.m{i}") };
-            self.push(field, &port, input, Kind::Mantissa, F::BITS as u32, Some(M), x.raw());
+            self.push(field, &port, input, (Kind::Mantissa, F::BITS as u32, Some(M)), x.raw());
         }
         self
     }
     pub(super) fn word<F: RawWord>(&mut self, name: &str, input: bool, x: F, point: Point) -> &mut Self {
-        self.push(name.to_string(), name, input, Kind::Word, F::BITS as u32, Some(point), x.raw());
+        self.push(name.to_string(), name, input, (Kind::Word, F::BITS as u32, Some(point)), x.raw());
         self
     }
     /// Plain words `name.0 ..` at one point (port `name`).
     pub(super) fn words<F: RawWord>(&mut self, name: &str, input: bool, xs: &[F], point: Point) -> &mut Self {
         for (i, x) in xs.iter().enumerate() {
-            self.push(format!("{name}.{i}"), name, input, Kind::Word, F::BITS as u32, Some(point), x.raw());
+            self.push(format!("{name}.{i}"), name, input, (Kind::Word, F::BITS as u32, Some(point)), x.raw());
         }
         self
     }
     pub(super) fn exponent(&mut self, name: &str, input: bool, e: i32) -> &mut Self {
-        self.push(name.to_string(), name, input, Kind::Exponent, EXP_BITS, None, e as i128);
+        self.push(name.to_string(), name, input, (Kind::Exponent, EXP_BITS, None), e as i128);
         self
     }
     pub(super) fn count(&mut self, name: &str, input: bool, width: u32, x: u32) -> &mut Self {
-        self.push(name.to_string(), name, input, Kind::Count, width, None, x as i128);
+        self.push(name.to_string(), name, input, (Kind::Count, width, None), x as i128);
         self
     }
     pub(super) fn face(&mut self, name: &str, input: bool, face: Face) -> &mut Self {
         if !input {
             self.face = Some(face);
         }
-        self.push(name.to_string(), name, input, Kind::Face, 3, None, face.code() as i128);
+        self.push(name.to_string(), name, input, (Kind::Face, 3, None), face.code() as i128);
         self
     }
     pub(super) fn flags(&mut self, f: Flags) -> &mut Self {
         self.flags = Some(f);
-        self.push("flags".to_string(), "flags", false, Kind::Flags, FLAG_BITS, None, f.0 as i128);
+        self.push("flags".to_string(), "flags", false, (Kind::Flags, FLAG_BITS, None), f.0 as i128);
         self
     }
     pub(super) fn line(&self) -> String {
