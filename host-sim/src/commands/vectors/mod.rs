@@ -1,0 +1,169 @@
+//! `footprint vectors`: `$readmemh` test vectors of the mixed pipeline (decision 39) in a
+//! fixed format, for the RTL unit (`hdl-tests/`): one file per stage the effect set enables
+//! plus the whole unit, a JSON manifest, and per file a Verilog header of its fields and a
+//! testbench of its module, all from one field table (`fields`). Each stage's values are
+//! what [`footprint_core::mixed::pipeline::trace`] passes it and gets back, and the traced
+//! footprint must equal the untraced one.
+//!
+//! `steer` makes the random fragments, `record` turns each traced stage into a vector,
+//! `manifest` writes the folder, `bench` the Verilog, `trace` decodes one fragment's vectors
+//! for `eval --trace`.
+
+mod bench;
+mod fields;
+mod manifest;
+mod record;
+mod steer;
+mod trace;
+
+pub use fields::RawWord;
+pub use steer::steered_fragment;
+pub use trace::trace_fragment;
+
+use crate::numeric::formats::Format;
+use crate::numeric::fragment::FragmentF64;
+use crate::numeric::hard;
+use crate::scene::world::{self, Params};
+use footprint_core::{EffectSet, Face, Flags, TableMode};
+use glam::{DMat3, DVec3};
+use rand::SeedableRng;
+use rand_pcg::Pcg64;
+use record::{export_format, Export};
+use serde_json::{json, Value};
+use std::path::PathBuf;
+
+/// The flags no input can raise in fixed point (method.md 2b: `div_guard` covers divisors
+/// other guards already exclude; `degenerate` inputs of the mixed formats convert exactly),
+/// left out of the coverage requirement.
+const UNREACHABLE: &[&str] = &["div_guard"];
+/// Clocks from a fragment's inputs to its footprint in the RTL unit (`hdl-tests/rtl/fp_unit.v`:
+/// one combinational datapath, registered outputs); its testbench reads it from the manifest.
+const UNIT_LATENCY: u32 = 1;
+/// The whole unit's file and module (`unit.hex`, `fp_unit`), beside the core's stages.
+pub const UNIT: &str = "unit";
+
+/// Where the fragments come from.
+pub enum Source {
+    /// `count` steered random fragments from `seed`.
+    Random {
+        /// Fragment count.
+        count: usize,
+        /// Seed.
+        seed: u64,
+    },
+    /// Every `stride`-th pixel of a scene.
+    Scene {
+        /// The scene file.
+        path: PathBuf,
+        /// Pixel stride.
+        stride: usize,
+    },
+    /// No fragments but the hard cases.
+    HardOnly,
+}
+
+/// What to export.
+pub struct Options {
+    /// The fragments.
+    pub source: Source,
+    /// Add the hard cases of method.md section 3.
+    pub hard: bool,
+    /// A fixed format of the mixed pipeline.
+    pub format: Format,
+    /// Eigenvector table (the RTL has no exact mode).
+    pub table: TableMode,
+    /// The effect set (random and hard fragments; a scene brings its own).
+    pub effects: EffectSet,
+    /// Output folder.
+    pub out: PathBuf,
+    /// Fail unless every reachable flag, face and table bin has this many unit vectors.
+    pub require_coverage: Option<usize>,
+}
+
+/// The fragment as the effect set runs it: a rotation (identity) and a bump (flat) where
+/// the set has them and the fragment does not.
+pub(super) fn completed(mut f: FragmentF64, effects: EffectSet) -> FragmentF64 {
+    if effects.rotation && f.rotation.is_none() {
+        f.rotation = Some(DMat3::IDENTITY);
+    }
+    if effects.bump && f.bump.is_none() {
+        f.bump = Some(crate::numeric::fragment::BumpF64 { h: DVec3::X, b: [0.0; 2], rough: [0.0; 3] });
+    }
+    f
+}
+
+/// Runs an export and writes it; returns a one-line summary.
+pub fn run(opts: &Options) -> Result<String, String> {
+    let (fragments, effects, origin) = fragments(opts)?;
+    let exported = export_format(&fragments, effects, opts.table, opts.format)?;
+    let export = &exported.export;
+    let coverage = coverage_gaps(export, opts.require_coverage);
+    if !coverage.is_empty() {
+        return Err(format!("coverage below {}: {}", opts.require_coverage.unwrap_or(0), coverage.join(", ")));
+    }
+    manifest::write(&exported, opts, effects, &origin)?;
+    let vectors: usize = export.stages.values().map(|s| s.count).sum();
+    Ok(format!(
+        "{} fragments, {} vectors in {} files, {} unrepresentable, into {}",
+        export.fragments,
+        vectors,
+        export.stages.len(),
+        export.unrepresentable.len(),
+        opts.out.display()
+    ))
+}
+
+/// The fragments of `opts` with their effect set and a description of their origin.
+fn fragments(opts: &Options) -> Result<(Vec<FragmentF64>, EffectSet, Value), String> {
+    let mut out = Vec::new();
+    let (effects, origin) = match &opts.source {
+        Source::Random { count, seed } => {
+            let mut rng = Pcg64::seed_from_u64(*seed);
+            out.extend((0..*count).map(|i| steered_fragment(&mut rng, opts.effects, i)));
+            (opts.effects, json!({"random": count, "seed": seed, "scene": Value::Null}))
+        }
+        Source::Scene { path, stride } => {
+            let world = world::load_worlds(std::slice::from_ref(path), false)?.remove(0);
+            out.extend(world.fragments(*stride, &Params::default()));
+            (
+                world.effects,
+                json!({"random": 0, "seed": Value::Null, "scene": path.display().to_string(), "stride": stride}),
+            )
+        }
+        Source::HardOnly => (opts.effects, json!({"random": 0, "seed": Value::Null, "scene": Value::Null})),
+    };
+    if opts.hard {
+        out.extend(hard::cases().into_iter().map(|c| c.fragment));
+    }
+    let origin = match origin {
+        Value::Object(mut m) => {
+            m.insert("hard".into(), json!(opts.hard));
+            Value::Object(m)
+        }
+        v => v,
+    };
+    Ok((out.into_iter().map(|f| completed(f, effects)).collect(), effects, origin))
+}
+
+/// The reachable flags, faces and table bins of the unit file with fewer than `min` vectors.
+fn coverage_gaps(ex: &Export, min: Option<usize>) -> Vec<String> {
+    let Some(min) = min else { return Vec::new() };
+    let Some(unit) = ex.stages.get(UNIT) else { return vec!["no unit vectors".into()] };
+    let mut gaps = Vec::new();
+    for (bit, (_, name)) in Flags::ALL.iter().enumerate() {
+        if !UNREACHABLE.contains(name) && unit.flags[bit] < min {
+            gaps.push(format!("flag {name} ({})", unit.flags[bit]));
+        }
+    }
+    for face in Face::ALL {
+        if unit.faces[face.code() as usize] < min {
+            gaps.push(format!("face {} ({})", face.name(), unit.faces[face.code() as usize]));
+        }
+    }
+    for (j, c) in unit.bins.iter().enumerate() {
+        if *c < min {
+            gaps.push(format!("table bin {j} ({c})"));
+        }
+    }
+    gaps
+}
