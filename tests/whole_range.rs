@@ -7,7 +7,7 @@
 
 use crate::support::{config, whole_range_fragments};
 use footprint_core::Flags;
-use footprint_sim::commands::eval::{self, Engine};
+use footprint_sim::commands::eval::{self, Engine, LineError};
 use footprint_sim::numeric::formats::{self, Format, TableMode};
 use footprint_sim::numeric::fragment::{FootprintF64, FragmentF64};
 use glam::DVec3;
@@ -104,7 +104,7 @@ fn reference_and_trace_answer_the_whole_range() {
         let line = json_line(&f);
         match eval::answer(&line, Engine::Reference) {
             Ok(out) => prop_assert!(!has_null(&out), "{line}: {out}"),
-            Err(e) => prop_assert!(e.contains("not finite"), "{line}: {e}"),
+            Err(e) => prop_assert!(matches!(e, LineError::ResultNotFinite { by_reference: true, .. }), "{line}: {e}"),
         }
         // The trace converts every finite input.
         if let Err(e) = eval::answer(&line, Engine::Trace(format, TableMode::Table10)) {

@@ -5,7 +5,7 @@
 use footprint_sim::commands::accuracy::{accuracy, corpus};
 use footprint_sim::numeric::formats::{Format, TableMode};
 
-fn main() -> Result<(), String> {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let c = corpus(2026, 0, 13)?;
     println!("{} scene fragments (accuracy study corpus, stride 13)", c.scenes.len());
     println!(

@@ -4,7 +4,7 @@ use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
 use footprint_core::{EffectSet, TableMode, UnknownName};
 use footprint_sim::commands::eval::{self, Engine};
-use footprint_sim::experiment::demo;
+use footprint_sim::experiment::demo::{self, DemoError};
 use footprint_sim::numeric::formats::Format;
 use footprint_sim::scene::world;
 use std::path::PathBuf;
@@ -97,7 +97,7 @@ enum Command {
         #[arg(long, value_delimiter = ',', value_parser = vocabulary(&TableMode::ALL, TableMode::name))]
         table: Vec<TableMode>,
         /// Ground-truth rays per pixel, a square (default 1024; quick 64).
-        #[arg(long)]
+        #[arg(long, value_parser = demo::square_spp)]
         spp: Option<u32>,
         /// Also write per-pixel maps (lod, lambda1, lambda2 in texels, face, angle, probes)
         /// of each footprint method as .npy arrays (row 0 at the top).
@@ -165,7 +165,7 @@ where
     PossibleValuesParser::new(all.iter().map(|&v| name(v))).try_map(|s| s.parse::<T>())
 }
 
-fn fail(e: String) -> ExitCode {
+fn fail(e: impl std::fmt::Display) -> ExitCode {
     eprintln!("footprint: {e}");
     ExitCode::from(1)
 }
@@ -177,7 +177,7 @@ fn main() -> ExitCode {
             let format = format.unwrap_or(Format::F64);
             let engine = match (reference, trace, table) {
                 (true, _, _) => Engine::Reference,
-                (_, true, TableMode::Exact) => return fail("--trace follows the RTL: a table size, not exact".into()),
+                (_, true, TableMode::Exact) => return fail("--trace follows the RTL: a table size, not exact"),
                 (_, true, table) => Engine::Trace(format, table),
                 _ => Engine::Core(format, table),
             };
@@ -195,10 +195,8 @@ fn main() -> ExitCode {
         }
         Command::Render { scene, method, format, table, spp, dump, quick, out } => {
             let command = std::env::args().collect::<Vec<_>>().join(" ");
-            let result = demo::render_options(quick, method, format, table, spp)
-                .and_then(|opts| world::load_worlds(&[scene], quick).map(|w| (opts, w)))
-                .and_then(|(opts, worlds)| demo::run(&worlds, &opts, &out, dump, &command));
-            match result {
+            let opts = demo::render_options(quick, method, format, table, spp);
+            match demo::run(&[scene], quick, &opts, &out, dump, &command) {
                 Ok(()) => {
                     println!("wrote {}", out.join("report.md").display());
                     ExitCode::SUCCESS
@@ -224,7 +222,7 @@ fn main() -> ExitCode {
                 (Some(path), _) => Source::Scene { path, stride },
                 (None, Some(count)) => Source::Random { count, seed },
                 (None, None) if hard => Source::HardOnly,
-                (None, None) => return fail("vectors: give --scene, --random N or --hard".into()),
+                (None, None) => return fail("vectors: give --scene, --random N or --hard"),
             };
             let opts = Options { source, hard, format, table, effects, out, require_coverage };
             match vectors::run(&opts) {
@@ -243,8 +241,8 @@ fn main() -> ExitCode {
                 footprint_sim::experiment::study::Options::full()
             };
             let result = world::builtin_scenes()
-                .and_then(|paths| world::load_worlds(&paths, quick))
-                .and_then(|worlds| demo::run(&worlds, &opts, &out, dump, &command));
+                .map_err(DemoError::from)
+                .and_then(|paths| demo::run(&paths, quick, &opts, &out, dump, &command));
             match result {
                 Ok(()) => {
                     println!("wrote {}", out.join("report.md").display());

@@ -3,8 +3,9 @@
 //! Every input line gets exactly one output line, in input order (blank lines are skipped,
 //! keeping the numbering): its result, or an error record `{"line": N, "error": "..."}`
 //! naming it; either way the lines after it are evaluated as usual. A line fails when it
-//! is not UTF-8, is not a valid fragment by the rules of [`parse_line`] (unknown keys,
-//! non-finite numbers, ...), when `--trace` cannot export it, or when its result holds a
+//! is not UTF-8, is not a valid fragment by the rules of [`parse_line`] (unknown keys, a
+//! number beyond f64's range: JSON has no NaN or infinity, serde_json refuses such a
+//! number, so every number read is finite), when `--trace` cannot export it, or when its result holds a
 //! number that is not finite (the plain f64 reference overflows or underflows where the
 //! core's formats rescale; the core itself prints a value beyond f64's range as
 //! +-f64::MAX). Any finite f64 is accepted in every field: the conversion rescales each
@@ -18,6 +19,7 @@
 //! reports such a panic as a crash. Only an I/O error (reading the input, writing the
 //! output) ends the stream. [`run`] returns how many lines failed (`eval` then exits 1).
 
+use crate::commands::vectors::{trace_fragment, VectorsError};
 use crate::numeric::formats::{self, Format, TableMode};
 use crate::numeric::fragment::{BumpF64, FootprintF64, FragmentF64};
 use crate::numeric::reference;
@@ -64,6 +66,57 @@ pub enum Engine {
     Trace(Format, TableMode),
 }
 
+/// Why one input line has no footprint: the `error` of its output record.
+#[derive(Debug, thiserror::Error)]
+pub enum LineError {
+    /// The line is not UTF-8.
+    #[error("not UTF-8: {0}")]
+    NotUtf8(#[from] std::str::Utf8Error),
+    /// The line is not JSON of a fragment (syntax, an unknown or missing key, a wrong type).
+    #[error("not a valid fragment: {0}")]
+    NotAFragment(#[from] serde_json::Error),
+    /// `rotation` is not orthonormal with determinant +1 (within 1e-6).
+    #[error("rotation is not a rotation (|A A^T - I| = {off:.3e}, det A = {det:.6})")]
+    NotARotation {
+        /// The largest entry of |A A^T - I|.
+        off: f64,
+        /// det A.
+        det: f64,
+    },
+    /// A parameter outside its range.
+    #[error("{key} must be {rule}, not {value}")]
+    OutOfRange {
+        /// The key.
+        key: &'static str,
+        /// Its range, in words.
+        rule: &'static str,
+        /// The value given.
+        value: String,
+    },
+    /// A number of the result is not finite (JSON has none): the plain reference overflowed
+    /// or underflowed, or (a core format) a bug.
+    #[error("the result is not finite ({field} holds {value}): {}", if *by_reference { REFERENCE_RANGE } else { BUG })]
+    ResultNotFinite {
+        /// The output key.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// Whether the plain f64 reference computed it.
+        by_reference: bool,
+    },
+    /// `--trace` cannot export the fragment.
+    #[error(transparent)]
+    Trace(#[from] VectorsError),
+    /// Answering the line panicked (a bug; the stream goes on).
+    #[error("{BUG}: panicked: {0}")]
+    Panicked(String),
+}
+
+/// Why the reference's result can be out of range.
+const REFERENCE_RANGE: &str = "the plain f64 reference overflowed or underflowed (the core formats rescale)";
+/// What a panic or a non-finite core result is.
+const BUG: &str = "internal error (a bug; please report it)";
+
 /// A parsed line: the fragment and the effect set its keys call for.
 pub struct ParsedLine {
     /// The fragment.
@@ -72,72 +125,54 @@ pub struct ParsedLine {
     pub effects: footprint_core::EffectSet,
 }
 
-fn finite<const N: usize>(name: &str, x: [f64; N]) -> Result<[f64; N], String> {
-    if x.iter().all(|v| v.is_finite()) {
-        Ok(x)
-    } else {
-        Err(format!("{name} holds a non-finite number"))
-    }
-}
-
-fn dvec(name: &str, x: [f64; 3]) -> Result<DVec3, String> {
-    finite(name, x).map(DVec3::from_array)
-}
-
 /// Parses and checks one input line (method.md sections 1 and 2; the rules of `eval`).
-pub fn parse_line(text: &str) -> Result<ParsedLine, String> {
-    let line: InputLine = serde_json::from_str(text).map_err(|e| format!("not a valid fragment: {e}"))?;
-    let mut f = FragmentF64::new(dvec("v", line.v)?, dvec("n", line.n)?);
+pub fn parse_line(text: &str) -> Result<ParsedLine, LineError> {
+    let line: InputLine = serde_json::from_str(text)?;
+    let mut f = FragmentF64::new(DVec3::from_array(line.v), DVec3::from_array(line.n));
     let mut effects = footprint_core::EffectSet::default();
     if let Some(x) = line.dv_dx {
-        f.dv_dx = dvec("dv_dx", x)?;
+        f.dv_dx = DVec3::from_array(x);
     }
     if let Some(x) = line.dv_dy {
-        f.dv_dy = dvec("dv_dy", x)?;
+        f.dv_dy = DVec3::from_array(x);
     }
     if let Some(x) = line.dn_dx {
-        f.dn_dx = dvec("dn_dx", x)?;
+        f.dn_dx = DVec3::from_array(x);
         effects.curvature = true;
     }
     if let Some(x) = line.dn_dy {
-        f.dn_dy = dvec("dn_dy", x)?;
+        f.dn_dy = DVec3::from_array(x);
         effects.curvature = true;
     }
     if let Some(b) = line.bump {
-        f.bump =
-            Some(BumpF64 { h: dvec("bump.h", b.h)?, b: finite("bump.b", b.b)?, rough: finite("bump.rough", b.rough)? });
+        f.bump = Some(BumpF64 { h: DVec3::from_array(b.h), b: b.b, rough: b.rough });
         effects.bump = true;
     }
     if let Some(rows) = line.rotation {
-        for (i, row) in rows.iter().enumerate() {
-            finite(&format!("rotation row {i}"), *row)?;
-        }
         let a = DMat3::from_cols_array_2d(&rows).transpose();
         let off = (a * a.transpose() - DMat3::IDENTITY).to_cols_array().iter().fold(0.0f64, |m, x| m.max(x.abs()));
         if off > 1e-6 || a.determinant() <= 0.0 {
-            return Err(format!(
-                "rotation is not a rotation (|A A^T - I| = {off:.3e}, det A = {:.6})",
-                a.determinant()
-            ));
+            return Err(LineError::NotARotation { off, det: a.determinant() });
         }
         f.rotation = Some(a);
         effects.rotation = true;
     }
     if let Some(s) = line.face_size {
         if !s.is_power_of_two() || s < 2 {
-            return Err(format!("face_size must be a power of two >= 2, not {s}"));
+            return Err(LineError::OutOfRange { key: "face_size", rule: "a power of two >= 2", value: s.to_string() });
         }
         f.face_size = s;
     }
     if let Some(a) = line.max_aniso {
         if !a.is_power_of_two() {
-            return Err(format!("max_aniso must be a power of two, not {a}"));
+            return Err(LineError::OutOfRange { key: "max_aniso", rule: "a power of two", value: a.to_string() });
         }
         f.max_aniso = a;
     }
     if let Some(r) = line.pixel_radius {
-        if !(r.is_finite() && r > 0.0) {
-            return Err(format!("pixel_radius must be a positive finite number, not {r}"));
+        if r <= 0.0 {
+            let rule = "a positive finite number";
+            return Err(LineError::OutOfRange { key: "pixel_radius", rule, value: r.to_string() });
         }
         f.pixel_radius = r;
     }
@@ -171,28 +206,22 @@ pub fn output_json(fp: &FootprintF64) -> serde_json::Value {
 
 /// The output line of a footprint, or an error when one of its numbers is not finite (JSON
 /// has no such numbers: serde_json would print `null`).
-pub fn checked_output(fp: &FootprintF64, engine: Engine) -> Result<serde_json::Value, String> {
+pub fn checked_output(fp: &FootprintF64, engine: Engine) -> Result<serde_json::Value, LineError> {
     let fields: [(&str, &[f64]); 5] =
         [("uv", &fp.uv), ("k", &fp.k), ("axes", &fp.axes), ("major", &fp.major), ("lod", &[fp.lod])];
     for (name, values) in fields {
-        if let Some(x) = values.iter().find(|x| !x.is_finite()) {
-            let why = match engine {
-                Engine::Reference => "the plain f64 reference overflowed or underflowed (the core formats rescale)",
-                _ => "internal error (a bug; please report it)",
-            };
-            return Err(format!("the result is not finite ({name} holds {x}): {why}"));
+        if let Some(&value) = values.iter().find(|x| !x.is_finite()) {
+            return Err(LineError::ResultNotFinite { field: name, value, by_reference: engine == Engine::Reference });
         }
     }
     Ok(output_json(fp))
 }
 
 /// The output of one (non-blank, UTF-8) input line: its result or its error.
-pub fn answer(line: &str, engine: Engine) -> Result<serde_json::Value, String> {
+pub fn answer(line: &str, engine: Engine) -> Result<serde_json::Value, LineError> {
     let parsed = parse_line(line)?;
     match engine {
-        Engine::Trace(format, table) => {
-            crate::commands::vectors::trace_fragment(&parsed.fragment, parsed.effects, format, table)
-        }
+        Engine::Trace(format, table) => Ok(trace_fragment(&parsed.fragment, parsed.effects, format, table)?),
         _ => checked_output(&evaluate(&parsed, engine), engine),
     }
 }
@@ -217,7 +246,7 @@ pub fn run(input: impl BufRead, output: impl Write, engine: Engine) -> std::io::
 pub fn run_with(
     input: impl BufRead,
     mut output: impl Write,
-    answer: impl Fn(&str) -> Result<serde_json::Value, String>,
+    answer: impl Fn(&str) -> Result<serde_json::Value, LineError>,
 ) -> std::io::Result<usize> {
     let mut failed = 0;
     for (i, bytes) in input.split(b'\n').enumerate() {
@@ -226,15 +255,14 @@ pub fn run_with(
             Ok(l) if l.trim().is_empty() => continue,
             Ok(l) => {
                 let line = l.trim_end_matches('\r');
-                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| answer(line))).unwrap_or_else(|payload| {
-                    Err(format!("internal error (a bug; please report it): panicked: {}", panic_message(&*payload)))
-                })
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| answer(line)))
+                    .unwrap_or_else(|payload| Err(LineError::Panicked(panic_message(&*payload).to_string())))
             }
-            Err(e) => Err(format!("not UTF-8: {e}")),
+            Err(e) => Err(e.into()),
         };
         let out = out.unwrap_or_else(|e| {
             failed += 1;
-            serde_json::json!({"line": i + 1, "error": e})
+            serde_json::json!({"line": i + 1, "error": e.to_string()})
         });
         writeln!(output, "{out}")?;
     }
@@ -270,6 +298,25 @@ mod tests {
         assert_eq!(lines[3], serde_json::json!({"echo": "last"}));
     }
 
+    /// Each bad line is refused as the kind of error it is, naming its key.
+    #[test]
+    fn bad_lines_are_refused_by_kind() {
+        let base = r#""v":[0,0,-1],"n":[0,0,1]"#;
+        let refused = |extra: &str| parse_line(&format!("{{{base}{extra}}}")).err();
+        assert!(refused("").is_none());
+        assert!(matches!(parse_line("{"), Err(LineError::NotAFragment(_))));
+        assert!(matches!(refused(r#","zoom":2"#), Some(LineError::NotAFragment(_))));
+        assert!(
+            matches!(refused(r#","dn_dx":[0,1e999,0]"#), Some(LineError::NotAFragment(e)) if e.to_string().contains("out of range"))
+        );
+        let mirror = r#","rotation":[[1,0,0],[0,1,0],[0,0,-1]]"#;
+        assert!(matches!(refused(mirror), Some(LineError::NotARotation { det, .. }) if det < 0.0));
+        for (extra, name) in [(r#","face_size":3"#, "face_size"), (r#","max_aniso":6"#, "max_aniso")] {
+            assert!(matches!(refused(extra), Some(LineError::OutOfRange { key, .. }) if key == name), "{extra}");
+        }
+        assert!(matches!(refused(r#","pixel_radius":-1"#), Some(LineError::OutOfRange { key: "pixel_radius", .. })));
+    }
+
     /// A result with a number JSON cannot hold is an error naming the field, not `null`.
     #[test]
     fn non_finite_results_are_errors() {
@@ -277,10 +324,15 @@ mod tests {
         assert!(checked_output(&fp, Engine::Reference).is_ok());
         fp.k[1] = f64::NAN;
         let e = checked_output(&fp, Engine::Reference).unwrap_err();
-        assert!(e.contains("k holds NaN") && e.contains("reference"), "{e}");
+        assert!(
+            matches!(e, LineError::ResultNotFinite { field: "k", value, by_reference: true } if value.is_nan()),
+            "{e}"
+        );
+        assert!(e.to_string().contains("k holds NaN") && e.to_string().contains("reference"), "{e}");
         fp.k[1] = 0.0;
         fp.lod = f64::INFINITY;
         let e = checked_output(&fp, Engine::Core(Format::F64, TableMode::Exact)).unwrap_err();
-        assert!(e.contains("lod holds inf") && e.contains("internal error"), "{e}");
+        assert!(matches!(e, LineError::ResultNotFinite { field: "lod", by_reference: false, .. }), "{e}");
+        assert!(e.to_string().contains("lod holds inf") && e.to_string().contains("internal error"), "{e}");
     }
 }

@@ -3,18 +3,39 @@
 
 use crate::experiment::report;
 use crate::experiment::study::{self, Options};
-use crate::imaging;
+use crate::imaging::{self, WriteError};
 use crate::numeric::formats::{Format, TableMode};
-use crate::scene::world::World;
+use crate::scene::world;
+use crate::scene::SceneError;
 use indicatif::{ProgressBar, ProgressStyle};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-/// Runs `worlds` with `opts` and writes `out/report.md` and each scene's images.
-pub fn run(worlds: &[World], opts: &Options, out: &Path, dump: bool, command: &str) -> Result<(), String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+/// Why `footprint render` or `footprint demo` wrote no report.
+#[derive(Debug, thiserror::Error)]
+pub enum DemoError {
+    /// A scene does not load (checked before anything renders).
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// An image, map or the report was not written.
+    #[error(transparent)]
+    Write(#[from] WriteError),
+}
+
+/// Loads every scene of `scenes` (at a quarter of the resolution when `quick`), then runs
+/// each with `opts` and writes `out/report.md` and each scene's images.
+pub fn run(
+    scenes: &[PathBuf],
+    quick: bool,
+    opts: &Options,
+    out: &Path,
+    dump: bool,
+    command: &str,
+) -> Result<(), DemoError> {
+    let worlds = world::load_worlds(scenes, quick)?;
+    imaging::create_dir(out)?;
     let mut sections = String::new();
     let mut rows = Vec::new();
-    for w in worlds {
+    for w in &worlds {
         let bar = ProgressBar::new_spinner().with_prefix(w.scene.name.clone());
         bar.set_style(
             ProgressStyle::with_template("{prefix:>12} {spinner} {elapsed:>4} {msg}")
@@ -26,17 +47,28 @@ pub fn run(worlds: &[World], opts: &Options, out: &Path, dump: bool, command: &s
         rows.push(report::headline_row(w, &run));
     }
     let text = report::header(command, opts.ground_truth_spp, &rows) + &sections;
-    imaging::write_atomic(&out.join("report.md"), text.as_bytes())
+    Ok(imaging::write_atomic(&out.join("report.md"), text.as_bytes())?)
 }
 
-/// Options for `render` from its flags.
+/// Reads `--spp`: a square number of rays per pixel from 1 to 65536.
+pub fn square_spp(text: &str) -> Result<u32, String> {
+    let spp: u32 = text.parse().map_err(|e| format!("{e}"))?;
+    let root = f64::from(spp).sqrt().round() as u32;
+    if root * root == spp && (1..=65536).contains(&spp) {
+        Ok(spp)
+    } else {
+        Err(format!("--spp must be a square number from 1 to 65536, not {spp}"))
+    }
+}
+
+/// Options for `render` from its flags (`spp` read by [`square_spp`]).
 pub fn render_options(
     quick: bool,
     methods: Vec<String>,
     formats: Vec<Format>,
     tables: Vec<TableMode>,
     spp: Option<u32>,
-) -> Result<Options, String> {
+) -> Options {
     let mut o = if quick { Options::quick() } else { Options::full() };
     if !methods.is_empty() {
         o.methods = methods;
@@ -48,12 +80,8 @@ pub fn render_options(
         o.tables = tables;
     }
     if let Some(spp) = spp {
-        let root = (spp as f64).sqrt().round() as u32;
-        if root * root != spp || spp == 0 || spp > 65536 {
-            return Err(format!("--spp must be a square number from 1 to 65536, not {spp}"));
-        }
         o.ground_truth_spp = spp;
         o.ladder.retain(|l| *l <= spp);
     }
-    Ok(o)
+    o
 }

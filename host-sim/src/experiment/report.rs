@@ -3,17 +3,17 @@
 
 use crate::experiment::render::{Filter, Maps, Method};
 use crate::experiment::study::SceneRun;
-use crate::imaging::{self, Image};
+use crate::imaging::{self, Image, WriteError};
 use crate::scene::world::World;
 use std::fmt::Write as _;
 use std::path::Path;
 
 /// Writes one scene's images (and with `dump` its `.npy` maps) into `dir/<scene>/` and
 /// returns the scene's Markdown section.
-pub fn write_scene(world: &World, run: &SceneRun, dir: &Path, dump: bool) -> Result<String, String> {
+pub fn write_scene(world: &World, run: &SceneRun, dir: &Path, dump: bool) -> Result<String, WriteError> {
     let name = &world.scene.name;
     let sub = dir.join(name);
-    std::fs::create_dir_all(&sub).map_err(|e| format!("{}: {e}", sub.display()))?;
+    imaging::create_dir(&sub)?;
     let (w, h) = run.size;
     let tm = world.tone_map;
     let png = |file: &str, img: &Image| imaging::write_png(&sub.join(file), img, tm);
@@ -55,7 +55,7 @@ pub fn write_scene(world: &World, run: &SceneRun, dir: &Path, dump: bool) -> Res
     Ok(section(world, run))
 }
 
-fn write_maps(dir: &Path, method: &str, m: &Maps, w: u32, h: u32) -> Result<(), String> {
+fn write_maps(dir: &Path, method: &str, m: &Maps, w: u32, h: u32) -> Result<(), WriteError> {
     let (rows, cols) = (h as usize, w as usize);
     imaging::write_npy(&dir.join(format!("{method}-lod.npy")), rows, cols, &m.lod)?;
     imaging::write_npy(&dir.join(format!("{method}-lambda1.npy")), rows, cols, &m.lambda1)?;

@@ -8,7 +8,7 @@ mod files;
 mod images;
 mod metrics;
 
-pub use files::{write_atomic, write_npy, write_png, write_png_rgb8};
+pub use files::{create_dir, write_atomic, write_npy, write_png, write_png_rgb8, WriteError};
 pub use images::{difference, display, heat_map, srgb_decode, srgb_encode, Image, ToneMap};
 pub use metrics::{psnr, ssim};
 
@@ -117,7 +117,8 @@ mod tests {
         assert_eq!(dict.replace(",)", ")"), "{'descr':'<f4','fortran_order':False,'shape':(2,3),}");
         assert_eq!(bytes.len(), header_end + 24);
         assert_eq!(&bytes[header_end + 20..], &(-6.5f32).to_le_bytes());
-        assert!(write_npy(&dir.join("b.npy"), 2, 2, &[1i32, 2, 3]).is_err());
+        let e = write_npy(&dir.join("b.npy"), 2, 2, &[1i32, 2, 3]).expect_err("3 values for 2x2");
+        assert!(matches!(e, WriteError::Shape { given: 3, .. }), "{e}");
         assert!(!dir.join("b.npy").exists());
         write_npy(&dir.join("c.npy"), 1, 3, &[1u8, 2, 3]).expect("write u8 npy");
         assert_eq!(fs::read(dir.join("c.npy")).expect("read").len() % 64, 3);
@@ -134,7 +135,9 @@ mod tests {
         assert_eq!(listing(&dir), vec!["out.bin".to_string()]);
         let missing = dir.join("no-such-dir").join("out.bin");
         let e = write_atomic(&missing, b"x").expect_err("missing directory");
-        assert!(e.contains("out.bin"), "{e}");
+        assert!(matches!(&e, WriteError::Io { path, .. } if path == &missing), "{e}");
+        let e = write_atomic(&dir.join(".."), b"x").expect_err("not a file");
+        assert!(matches!(e, WriteError::NotAFile { .. }), "{e}");
         assert!(!dir.join("no-such-dir").exists());
         assert_eq!(listing(&dir), vec!["out.bin".to_string()]);
         let _ = fs::remove_dir_all(&dir);

@@ -17,6 +17,7 @@
 //! spread of the children's means becomes variance), and lookups blend moments, never the
 //! factors d.
 
+use super::SceneError;
 use crate::numeric::fragment::BumpF64;
 use crate::scene::hit::Hit;
 use crate::scene::shading::{bump_frame, perturbed_normal};
@@ -70,11 +71,14 @@ pub struct BumpMap {
     levels: Vec<Level>,
 }
 
-pub(super) fn check_resolution(resolution: u32) -> Result<(), String> {
+pub(super) fn check_resolution(resolution: u32) -> Result<(), SceneError> {
     if resolution.is_power_of_two() && resolution <= MAX_RESOLUTION {
         Ok(())
     } else {
-        Err(format!("bump map: resolution {resolution} is not a power of two up to {MAX_RESOLUTION}"))
+        Err(SceneError::invalid(
+            "bump map",
+            format!("resolution {resolution} is not a power of two up to {MAX_RESOLUTION}"),
+        ))
     }
 }
 
@@ -82,17 +86,17 @@ impl BumpMap {
     /// A bump map from level-0 slopes (b1, b2), row-major (row j along v, column i along u),
     /// `resolution` a power of two up to [`MAX_RESOLUTION`]. Errors on a bad resolution or
     /// texel size, a wrong slope count, or non-finite slopes.
-    pub fn from_slopes(resolution: u32, texel_size: f64, slopes: &[[f64; 2]]) -> Result<BumpMap, String> {
+    pub fn from_slopes(resolution: u32, texel_size: f64, slopes: &[[f64; 2]]) -> Result<BumpMap, SceneError> {
         check_resolution(resolution)?;
         if !(texel_size > 0.0 && texel_size.is_finite()) {
-            return Err(format!("bump map: texel size {texel_size} is not positive"));
+            return Err(SceneError::invalid("bump map", format!("texel size {texel_size} is not positive")));
         }
         let n = resolution as usize;
         if slopes.len() != n * n {
-            return Err(format!("bump map: {} slopes for a {n}x{n} grid", slopes.len()));
+            return Err(SceneError::invalid("bump map", format!("{} slopes for a {n}x{n} grid", slopes.len())));
         }
         if slopes.iter().flatten().any(|b| !b.is_finite()) {
-            return Err("bump map: non-finite slope".into());
+            return Err(SceneError::invalid("bump map", "non-finite slope"));
         }
         let mut levels = vec![Level { size: n, texels: slopes.iter().map(|&b| Moments::of_slope(b)).collect() }];
         while let Some(fine) = levels.last().filter(|l| l.size > 1) {

@@ -1,6 +1,7 @@
 //! The pinhole camera: view rays and their per-pixel steps as method.md section 1 defines
 //! them (eq. 7 in world space), and the projection back to the raster.
 
+use super::SceneError;
 use glam::DVec3;
 
 /// A pinhole camera. `right`, `up` and `forward` are orthonormal (right = forward x up), and
@@ -34,23 +35,23 @@ impl Camera {
         eye: DVec3,
         target: DVec3,
         up: DVec3,
-    ) -> Result<Camera, String> {
+    ) -> Result<Camera, SceneError> {
         if width == 0 || height == 0 {
-            return Err(format!("camera: raster {width}x{height} is empty"));
+            return Err(SceneError::invalid("camera", format!("raster {width}x{height} is empty")));
         }
         if !(fov_y_deg > 0.0 && fov_y_deg < 180.0) {
-            return Err(format!("camera: fov_y {fov_y_deg} degrees is not in (0, 180)"));
+            return Err(SceneError::invalid("camera", format!("fov_y {fov_y_deg} degrees is not in (0, 180)")));
         }
         if !(eye.is_finite() && target.is_finite() && up.is_finite()) {
-            return Err("camera: eye, target and up must be finite".into());
+            return Err(SceneError::invalid("camera", "eye, target and up must be finite"));
         }
         let forward = (target - eye).normalize_or_zero();
         if forward == DVec3::ZERO {
-            return Err("camera: target equals eye".into());
+            return Err(SceneError::invalid("camera", "target equals eye"));
         }
         let right = forward.cross(up).normalize_or_zero();
         if right == DVec3::ZERO {
-            return Err("camera: up is zero or parallel to the view direction".into());
+            return Err(SceneError::invalid("camera", "up is zero or parallel to the view direction"));
         }
         Ok(Camera {
             width,

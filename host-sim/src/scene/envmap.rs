@@ -6,6 +6,9 @@
 //! `x = floor((u + 1)/2 s)`, row `y = floor((v + 1)/2 s)`; texel (i, j) has its centre at
 //! `u = 2(i + 0.5)/s - 1`, `v = 2(j + 0.5)/s - 1`; row 0 is at v = -1, column 0 at u = -1.
 //! Texel (x, y) is pixel (x, y) of a face image (row 0 at the top), the OpenGL upload order.
+//!
+//! Over 500 lines because of its tests (about 220 lines): sampling across face edges and
+//! corners, mips and every loading error are checked here, beside the code they pin down.
 
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::path::Path;
@@ -15,6 +18,7 @@ use glam::DVec3;
 use image::ColorType;
 use rayon::prelude::*;
 
+use super::SceneError;
 use crate::imaging::srgb_decode;
 use crate::scene::cubeface::{face_dir, face_uv};
 use crate::scene::pattern::Pattern;
@@ -64,18 +68,17 @@ fn downsample(src: &[[f32; 3]], s: usize) -> Vec<[f32; 3]> {
 
 /// Reads an image as linear RGB: 8/16-bit images are decoded from sRGB, float images
 /// (HDR, EXR) taken as linear; alpha is dropped.
-fn read_linear(path: &Path) -> Result<(u32, u32, Vec<[f32; 3]>), String> {
+fn read_linear(path: &Path) -> Result<(u32, u32, Vec<[f32; 3]>), SceneError> {
     let img = image::ImageReader::open(path)
-        .map_err(|e| format!("{}: cannot open: {e}", path.display()))?
-        .with_guessed_format()
-        .map_err(|e| format!("{}: cannot read: {e}", path.display()))?
+        .and_then(|r| r.with_guessed_format())
+        .map_err(SceneError::read(path))?
         .decode()
-        .map_err(|e| format!("{}: not a readable image: {e}", path.display()))?;
+        .map_err(|source| SceneError::Image { path: path.to_path_buf(), source })?;
     let float = matches!(img.color(), ColorType::Rgb32F | ColorType::Rgba32F);
     let rgb = img.to_rgb32f();
     let (w, h) = rgb.dimensions();
     if w == 0 || h == 0 {
-        return Err(format!("{}: empty image", path.display()));
+        return Err(SceneError::invalid(path.display(), "empty image"));
     }
     let px = rgb.pixels().map(|p| if float { p.0 } else { p.0.map(srgb_decode) }).collect();
     Ok((w, h, px))
@@ -97,15 +100,12 @@ impl CubeMap {
 
     /// A cube map from six level-0 faces (face order +x, -x, +y, -y, +z, -z), each
     /// `size * size` texels row-major; `size` a power of two in 1..=8192.
-    pub fn from_faces(size: u32, faces: [Vec<[f32; 3]>; 6]) -> Result<CubeMap, String> {
-        check_size(size).map_err(|e| format!("from_faces: {e}"))?;
+    pub fn from_faces(size: u32, faces: [Vec<[f32; 3]>; 6]) -> Result<CubeMap, SceneError> {
+        check_size(size).map_err(|e| SceneError::invalid("cube map", e))?;
         let n = size as usize * size as usize;
         if let Some(f) = (0..6).find(|&f| faces[f].len() != n) {
-            return Err(format!(
-                "from_faces: face {} has {} texels, expected {size}x{size}",
-                face_name(f),
-                faces[f].len()
-            ));
+            let problem = format!("face {} has {} texels, expected {size}x{size}", face_name(f), faces[f].len());
+            return Err(SceneError::invalid("cube map", problem));
         }
         Ok(CubeMap::build(size, faces))
     }
@@ -138,14 +138,17 @@ impl CubeMap {
 
     /// Loads six square face images of equal power-of-two size (order +x, -x, +y, -y, +z,
     /// -z; PNGs are decoded from sRGB to linear, HDR/EXR taken as linear).
-    pub fn load_faces(paths: [&Path; 6]) -> Result<CubeMap, String> {
-        let read = |f: usize| -> Result<(u32, Vec<[f32; 3]>), String> {
+    pub fn load_faces(paths: [&Path; 6]) -> Result<CubeMap, SceneError> {
+        let read = |f: usize| -> Result<(u32, Vec<[f32; 3]>), SceneError> {
             let path = paths[f];
             let (w, h, px) = read_linear(path)?;
             if w != h {
-                return Err(format!("{}: face {} is {w}x{h}, not square", path.display(), face_name(f)));
+                return Err(SceneError::invalid(
+                    path.display(),
+                    format!("face {} is {w}x{h}, not square", face_name(f)),
+                ));
             }
-            check_size(w).map_err(|e| format!("{}: {e}", path.display()))?;
+            check_size(w).map_err(|e| SceneError::invalid(path.display(), e))?;
             Ok((w, px))
         };
         let (size, first) = read(0)?;
@@ -154,12 +157,9 @@ impl CubeMap {
         for (f, face) in faces.iter_mut().enumerate().skip(1) {
             let (w, px) = read(f)?;
             if w != size {
-                return Err(format!(
-                    "{}: face {} is {w}x{w}, but face +x ({}) is {size}x{size}",
-                    paths[f].display(),
-                    face_name(f),
-                    paths[0].display()
-                ));
+                let problem =
+                    format!("face {} is {w}x{w}, but face +x ({}) is {size}x{size}", face_name(f), paths[0].display());
+                return Err(SceneError::invalid(paths[f].display(), problem));
             }
             *face = px;
         }
@@ -171,8 +171,8 @@ impl CubeMap {
     /// 1..=8192) by a bilinear lookup at each texel centre's direction: column
     /// `(lon + pi)/(2 pi) width` with `lon = atan2(x, -z)` (wrapping; -z at the centre),
     /// row `(pi/2 - lat)/pi height` with `lat = asin(y)` (clamped; +y at the top).
-    pub fn load_equirect(path: &Path, face_size: u32) -> Result<CubeMap, String> {
-        check_size(face_size).map_err(|e| format!("{}: {e}", path.display()))?;
+    pub fn load_equirect(path: &Path, face_size: u32) -> Result<CubeMap, SceneError> {
+        check_size(face_size).map_err(|e| SceneError::invalid(path.display(), e))?;
         let (w, h, px) = read_linear(path)?;
         let (wi, hi) = (i64::from(w), i64::from(h));
         let at = |x: i64, y: i64| px[(y.clamp(0, hi - 1) * wi + x.rem_euclid(wi)) as usize];
@@ -468,50 +468,55 @@ mod tests {
         let want = srgb_decode(128.0 / 255.0);
         assert!(spiral(100).all(|d| close(m.bilinear_dir(d, 0), [want; 3], 1e-6)));
 
-        let expect_err = |paths: [&Path; 6], what: &str, needle: &Path| {
+        // Each error names the file, as the kind of error it is.
+        let read = |e: &SceneError, p: &Path| matches!(e, SceneError::Read { path, .. } if path == p);
+        let image = |e: &SceneError, p: &Path| matches!(e, SceneError::Image { path, .. } if path == p);
+        let invalid = |e: &SceneError, p: &Path| matches!(e, SceneError::Invalid { part, .. } if *part == p.display().to_string());
+        let expect_err = |paths: [&Path; 6], what: &str, needle: &Path, kind: &dyn Fn(&SceneError, &Path) -> bool| {
             let e = CubeMap::load_faces(paths).err().unwrap_or_else(|| panic!("{what}: no error"));
-            assert!(e.contains(&needle.display().to_string()), "{what}: {e}");
+            assert!(kind(&e, needle), "{what}: {e:?}");
         };
         let missing = dir.join("missing.png");
         let mut p = paths;
         p[3] = &missing;
-        expect_err(p, "missing file", &missing);
+        expect_err(p, "missing file", &missing, &read);
 
         let truncated = dir.join("truncated.png");
         let bytes = fs::read(&faces[0]).expect("read test png");
         fs::write(&truncated, &bytes[..bytes.len() / 2]).expect("write truncated png");
         let mut p = paths;
         p[1] = &truncated;
-        expect_err(p, "truncated png", &truncated);
+        expect_err(p, "truncated png", &truncated, &image);
 
         let text = dir.join("text.png");
         fs::write(&text, b"not an image").expect("write text");
         let mut p = paths;
         p[0] = &text;
-        expect_err(p, "not an image", &text);
+        expect_err(p, "not an image", &text, &image);
 
         let wide = write("wide.png", 4, 2, 9);
         let mut p = paths;
         p[2] = &wide;
-        expect_err(p, "non-square", &wide);
+        expect_err(p, "non-square", &wide, &invalid);
 
         let odd = write("odd.png", 3, 3, 9);
         let mut p = paths;
         p[0] = &odd;
-        expect_err(p, "non-power-of-two", &odd);
+        expect_err(p, "non-power-of-two", &odd, &invalid);
 
         let big = write("big.png", 8, 8, 9);
         let mut p = paths;
         p[5] = &big;
-        expect_err(p, "mismatched", &big);
+        expect_err(p, "mismatched", &big, &invalid);
 
         for bad in [0, 3, 16384] {
             let e = CubeMap::load_equirect(&eq, bad).err().unwrap_or_else(|| panic!("face_size {bad}: no error"));
-            assert!(e.contains("equirect.png") && e.contains("face size"), "{e}");
+            assert!(invalid(&e, &eq) && e.to_string().contains("face size"), "{e:?}");
         }
-        assert!(CubeMap::load_equirect(&truncated, 8).is_err());
-        assert!(CubeMap::from_faces(4, std::array::from_fn(|_| vec![[0.0; 3]; 15])).is_err());
-        assert!(CubeMap::from_faces(0, Default::default()).is_err());
+        assert!(CubeMap::load_equirect(&truncated, 8).is_err_and(|e| image(&e, &truncated)));
+        let cube = |e: SceneError| matches!(e, SceneError::Invalid { part, .. } if part == "cube map");
+        assert!(CubeMap::from_faces(4, std::array::from_fn(|_| vec![[0.0; 3]; 15])).is_err_and(cube));
+        assert!(CubeMap::from_faces(0, Default::default()).is_err_and(cube));
         let _ = fs::remove_dir_all(&dir);
     }
 }

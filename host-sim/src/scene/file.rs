@@ -17,6 +17,7 @@
 //! cells = 48
 //! ```
 
+use super::SceneError;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -315,51 +316,47 @@ impl TryFrom<[u32; 2]> for Resolution {
 
 /// Parses and validates a scene from its text; `origin` names it in errors and gives the
 /// folder relative paths start from.
-pub fn parse(text: &str, origin: &Path) -> Result<Scene, String> {
-    let mut scene: Scene = toml::from_str(text).map_err(|e| locate(text, origin, &e))?;
+pub fn parse(text: &str, origin: &Path) -> Result<Scene, SceneError> {
+    let mut scene: Scene = toml::from_str(text).map_err(|e| syntax(text, origin, &e))?;
     scene.dir = origin.parent().map(Path::to_path_buf).unwrap_or_default();
-    check(&scene).map_err(|e| format!("{}: {e}", origin.display()))?;
+    check(&scene).map_err(|e| e.within(origin.display()))?;
     Ok(scene)
 }
 
 /// Loads a scene file.
-pub fn load(path: &Path) -> Result<Scene, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: cannot read scene: {e}", path.display()))?;
+pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    let text = std::fs::read_to_string(path).map_err(SceneError::read(path))?;
     parse(&text, path)
 }
 
-/// `file:line:column: message` for a TOML error.
-fn locate(text: &str, origin: &Path, e: &toml::de::Error) -> String {
-    let message = e.message().trim();
-    match e.span() {
-        Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            let line = before.matches('\n').count() + 1;
-            let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-            format!("{}:{line}:{column}: {message}", origin.display())
-        }
-        None => format!("{}: {message}", origin.display()),
-    }
+/// The [`SceneError::Syntax`] of a TOML error, with its line and column.
+fn syntax(text: &str, origin: &Path, e: &toml::de::Error) -> SceneError {
+    let at = e.span().map(|span| {
+        let before = &text[..span.start.min(text.len())];
+        let line = before.matches('\n').count() + 1;
+        (line, before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1)
+    });
+    SceneError::Syntax { path: origin.to_path_buf(), at, message: e.message().trim().to_string() }
 }
 
-fn nonzero(v: [f64; 3], what: &str) -> Result<(), String> {
+fn nonzero(v: [f64; 3], what: &str) -> Result<(), SceneError> {
     if v.iter().all(|x| x.is_finite()) && v.iter().any(|x| *x != 0.0) {
         Ok(())
     } else {
-        Err(format!("{what} must be a finite nonzero vector, not {v:?}"))
+        Err(SceneError::invalid(what, format!("must be a finite nonzero vector, not {v:?}")))
     }
 }
 
-fn finite(v: [f64; 3], what: &str) -> Result<(), String> {
+fn finite(v: [f64; 3], what: &str) -> Result<(), SceneError> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
-        Err(format!("{what} must be finite, not {v:?}"))
+        Err(SceneError::invalid(what, format!("must be finite, not {v:?}")))
     }
 }
 
 /// The checks serde cannot make field by field.
-fn check(s: &Scene) -> Result<(), String> {
+fn check(s: &Scene) -> Result<(), SceneError> {
     let c = &s.camera;
     finite(c.eye, "[camera] eye")?;
     finite(c.target, "[camera] target")?;
@@ -376,7 +373,8 @@ fn check(s: &Scene) -> Result<(), String> {
             finite(*centre, "[object.torus] centre")?;
             nonzero(*axis, "[object.torus] axis")?;
             if minor.0 >= major.0 {
-                return Err(format!("[object.torus] minor ({}) must be smaller than major ({})", minor.0, major.0));
+                let problem = format!("minor ({}) must be smaller than major ({})", minor.0, major.0);
+                return Err(SceneError::invalid("[object.torus]", problem));
             }
         }
         ObjectSpec::Plane { point, normal, .. } => {
@@ -435,8 +433,17 @@ face_size = 64
 cells = 16
 "#;
 
-    fn err(text: &str) -> String {
-        parse(text, Path::new("scenes/t.toml")).unwrap_err()
+    /// The line, column and message of a syntax error in `scenes/t.toml` (panics on any
+    /// other outcome).
+    fn syntax(text: &str) -> (usize, usize, String) {
+        match parse(text, Path::new("scenes/t.toml")) {
+            Err(SceneError::Syntax { path, at: Some((line, column)), message })
+                if path == Path::new("scenes/t.toml") =>
+            {
+                (line, column, message)
+            }
+            other => panic!("not a located syntax error: {other:?}"),
+        }
     }
 
     #[test]
@@ -448,22 +455,24 @@ cells = 16
 
     #[test]
     fn errors_name_file_line_and_column() {
-        let e = err(&GOOD.replace("radius = 1.5", "radius = -1.5"));
-        assert!(e.starts_with("scenes/t.toml:10:10:") && e.contains("positive"), "{e}");
-        let e = err(&GOOD.replace("cells = 16", "cells = 16\ncolour = 3"));
-        assert!(e.starts_with("scenes/t.toml:16:1:") && e.contains("colour"), "{e}");
-        let e = err(&GOOD.replace("fov_deg = 40.0", "fov_deg = 40.0\nzoom = 2"));
-        assert!(e.starts_with("scenes/t.toml:6:1:") && e.contains("zoom"), "{e}");
-        let e = err(&GOOD.replace("fov_deg = 40.0", "fov_deg = \"wide\""));
-        assert!(e.starts_with("scenes/t.toml:5:"), "{e}");
-        let e = err(&GOOD.replace("[64, 48]", "[1000000, 1000000]"));
-        assert!(e.starts_with("scenes/t.toml:4:") && e.contains("8192"), "{e}");
-        let e = err(&GOOD.replace("face_size = 64", "face_size = 0"));
-        assert!(e.starts_with("scenes/t.toml:14:13:") && e.contains("power of two"), "{e}");
-        let e = err(&GOOD.replace("[object.sphere]", "[object.cube]"));
-        assert!(e.contains("scenes/t.toml:") && e.contains("cube"), "{e}");
-        let e = err("name = \"t\"\n[camera\n");
-        assert!(e.starts_with("scenes/t.toml:2:"), "{e}");
+        let (line, column, m) = syntax(&GOOD.replace("radius = 1.5", "radius = -1.5"));
+        assert!((line, column) == (10, 10) && m.contains("positive"), "{line}:{column}: {m}");
+        let (line, column, m) = syntax(&GOOD.replace("cells = 16", "cells = 16\ncolour = 3"));
+        assert!((line, column) == (16, 1) && m.contains("colour"), "{line}:{column}: {m}");
+        let (line, column, m) = syntax(&GOOD.replace("fov_deg = 40.0", "fov_deg = 40.0\nzoom = 2"));
+        assert!((line, column) == (6, 1) && m.contains("zoom"), "{line}:{column}: {m}");
+        assert_eq!(syntax(&GOOD.replace("fov_deg = 40.0", "fov_deg = \"wide\"")).0, 5);
+        let (line, _, m) = syntax(&GOOD.replace("[64, 48]", "[1000000, 1000000]"));
+        assert!(line == 4 && m.contains("8192"), "{line}: {m}");
+        let (line, column, m) = syntax(&GOOD.replace("face_size = 64", "face_size = 0"));
+        assert!((line, column) == (14, 13) && m.contains("power of two"), "{line}:{column}: {m}");
+        let (_, _, m) = syntax(&GOOD.replace("[object.sphere]", "[object.cube]"));
+        assert!(m.contains("cube"), "{m}");
+        assert_eq!(syntax("name = \"t\"\n[camera\n").0, 2);
+        let e = parse(GOOD, Path::new("scenes/t.toml")).map(drop).and_then(|()| load(Path::new("scenes/none.toml")));
+        assert!(matches!(&e, Err(SceneError::Read { path, .. }) if path == Path::new("scenes/none.toml")), "{e:?}");
+        let shown = SceneError::Syntax { path: "t.toml".into(), at: Some((3, 4)), message: "bad".into() }.to_string();
+        assert_eq!(shown, "t.toml:3:4: bad");
     }
 
     #[test]
@@ -482,7 +491,10 @@ cells = 16
 
     #[test]
     fn cross_field_errors_name_the_table() {
-        let e = err(&GOOD.replace("target = [0.0, 0.0, 0.0]", "target = [0.0, 0.0, 6.0]"));
-        assert!(e.contains("[camera] target - eye"), "{e}");
+        let e = parse(&GOOD.replace("target = [0.0, 0.0, 0.0]", "target = [0.0, 0.0, 6.0]"), Path::new("t.toml"));
+        assert!(
+            matches!(&e, Err(SceneError::Invalid { part, problem }) if part == "t.toml: [camera] target - eye" && problem.contains("nonzero")),
+            "{e:?}"
+        );
     }
 }

@@ -3,6 +3,7 @@
 //! central differences in [`bump`](crate::scene::bump)'s convention `(b1, b2) = (dH/dv,
 //! -dH/du)`, then its roughness pyramid.
 
+use super::SceneError;
 use crate::scene::bump::{check_resolution, BumpMap, MAX_RESOLUTION};
 use glam::DVec2;
 use rand::{Rng, SeedableRng};
@@ -65,9 +66,9 @@ pub enum BumpSource {
 /// Builds a bump map from `source` on a `resolution x resolution` grid (a power of two up to
 /// [`MAX_RESOLUTION`]; ignored for a height map, whose size sets it): heights at texel
 /// centres, slopes by wrapped central differences, then the pyramid.
-pub fn build(source: &BumpSource, resolution: u32, texel_size: f64) -> Result<BumpMap, String> {
+pub fn build(source: &BumpSource, resolution: u32, texel_size: f64) -> Result<BumpMap, SceneError> {
     if !(texel_size > 0.0 && texel_size.is_finite()) {
-        return Err(format!("bump map: texel size {texel_size} is not positive"));
+        return Err(SceneError::invalid("bump map", format!("texel size {texel_size} is not positive")));
     }
     let (n, heights) = heights(source, resolution, texel_size)?;
     let n_us = n as usize;
@@ -105,7 +106,7 @@ fn wave_set(wavelength: f64, directions: u32, seed: u64, period: f64) -> Vec<(DV
 }
 
 /// The grid size and the heights at the texel centres ((i + 1/2) ts, (j + 1/2) ts).
-fn heights(source: &BumpSource, resolution: u32, ts: f64) -> Result<(u32, Vec<f64>), String> {
+fn heights(source: &BumpSource, resolution: u32, ts: f64) -> Result<(u32, Vec<f64>), SceneError> {
     let n = resolution as usize;
     let period = n as f64 * ts;
     let centre = |k: usize| DVec2::new((k % n) as f64 + 0.5, (k / n) as f64 + 0.5) * ts;
@@ -113,7 +114,7 @@ fn heights(source: &BumpSource, resolution: u32, ts: f64) -> Result<(u32, Vec<f6
         if x.is_finite() {
             Ok(())
         } else {
-            Err(format!("bump map: {name} {x} is not finite"))
+            Err(SceneError::invalid("bump map", format!("{name} {x} is not finite")))
         }
     };
     match source {
@@ -121,8 +122,11 @@ fn heights(source: &BumpSource, resolution: u32, ts: f64) -> Result<(u32, Vec<f6
             check_resolution(resolution)?;
             finite("wave amplitude", *amplitude)?;
             if !(*wavelength > 0.0 && wavelength.is_finite()) || *directions == 0 {
-                return Err(format!(
-                    "bump map: waves need a positive wavelength ({wavelength}) and at least one direction ({directions})"
+                return Err(SceneError::invalid(
+                    "bump map",
+                    format!(
+                        "waves need a positive wavelength ({wavelength}) and at least one direction ({directions})"
+                    ),
                 ));
             }
             let waves = wave_set(*wavelength, *directions, *seed, period);
@@ -133,9 +137,9 @@ fn heights(source: &BumpSource, resolution: u32, ts: f64) -> Result<(u32, Vec<f6
             check_resolution(resolution)?;
             finite("scratch depth", *depth)?;
             if *depth < 0.0 || !(*width > 0.0 && *width <= period / 4.0) {
-                return Err(format!(
-                    "bump map: scratches need depth >= 0 ({depth}) and 0 < width <= {} ({width})",
-                    period / 4.0
+                return Err(SceneError::invalid(
+                    "bump map",
+                    format!("scratches need depth >= 0 ({depth}) and 0 < width <= {} ({width})", period / 4.0),
                 ));
             }
             let mut rng = Pcg64::seed_from_u64(*seed);
@@ -167,7 +171,10 @@ fn heights(source: &BumpSource, resolution: u32, ts: f64) -> Result<(u32, Vec<f6
             check_resolution(resolution)?;
             finite("noise amplitude", *amplitude)?;
             if !(*feature_size > 0.0 && feature_size.is_finite()) {
-                return Err(format!("bump map: noise feature size {feature_size} is not positive"));
+                return Err(SceneError::invalid(
+                    "bump map",
+                    format!("noise feature size {feature_size} is not positive"),
+                ));
             }
             let cells = ((period / feature_size).round() as usize).clamp(1, n);
             let mut rng = Pcg64::seed_from_u64(*seed);
@@ -192,20 +199,21 @@ fn heights(source: &BumpSource, resolution: u32, ts: f64) -> Result<(u32, Vec<f6
 }
 
 /// Heights of a PNG height map, bottom row first; errors name the file.
-fn load_heights(path: &Path, scale: f64) -> Result<(u32, Vec<f64>), String> {
+fn load_heights(path: &Path, scale: f64) -> Result<(u32, Vec<f64>), SceneError> {
     let name = path.display();
     if !scale.is_finite() {
-        return Err(format!("{name}: height scale {scale} is not finite"));
+        return Err(SceneError::invalid(name, format!("height scale {scale} is not finite")));
     }
     let image = image::ImageReader::open(path)
         .and_then(|r| r.with_guessed_format())
-        .map_err(|e| format!("{name}: {e}"))?
+        .map_err(SceneError::read(path))?
         .decode()
-        .map_err(|e| format!("{name}: {e}"))?;
+        .map_err(|source| SceneError::Image { path: path.to_path_buf(), source })?;
     let (w, h) = (image.width(), image.height());
     if w != h || !w.is_power_of_two() || w > MAX_RESOLUTION {
-        return Err(format!(
-            "{name}: height map is {w}x{h}, not square with a power-of-two side up to {MAX_RESOLUTION}"
+        return Err(SceneError::invalid(
+            name,
+            format!("height map is {w}x{h}, not square with a power-of-two side up to {MAX_RESOLUTION}"),
         ));
     }
     let luma = image.to_luma32f();
@@ -279,14 +287,18 @@ mod tests {
         std::fs::write(&text, "not an image").unwrap();
         let wide = dir.join("wide.png");
         image::GrayImage::new(4, 2).save(&wide).unwrap();
-        for (path, name) in [
-            (truncated, "truncated.png"),
-            (text, "text.png"),
-            (wide, "wide.png"),
-            (dir.join("missing.png"), "missing.png"),
-        ] {
-            let err = load(&path).unwrap_err();
-            assert!(err.contains(name), "{err}");
+        let missing = dir.join("missing.png");
+        for path in [&truncated, &text, &wide, &missing] {
+            let err = load(path).unwrap_err();
+            let named = match &err {
+                SceneError::Read { path: p, .. } => p == path && path == &missing,
+                SceneError::Image { path: p, .. } => p == path && path != &wide,
+                SceneError::Invalid { part, problem } => {
+                    path == &wide && *part == wide.display().to_string() && problem.contains("4x2")
+                }
+                _ => false,
+            };
+            assert!(named, "{}: {err:?}", path.display());
         }
         std::fs::remove_dir_all(&dir).unwrap();
     }

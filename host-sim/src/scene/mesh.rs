@@ -3,6 +3,7 @@
 //! need no normalized n and can omit the perspective division"), grids for the
 //! tessellators, and Wavefront OBJ loading.
 
+use super::SceneError;
 use crate::scene::hit::{Hit, T_MIN};
 use glam::{DVec2, DVec3};
 use std::path::Path;
@@ -45,19 +46,22 @@ impl Mesh {
         normals: Vec<DVec3>,
         uvs: Vec<DVec2>,
         triangles: Vec<[u32; 3]>,
-    ) -> Result<Mesh, String> {
+    ) -> Result<Mesh, SceneError> {
         let n = positions.len();
         if normals.len() != n || uvs.len() != n {
-            return Err(format!("mesh: {n} positions but {} normals and {} uvs", normals.len(), uvs.len()));
+            return Err(SceneError::invalid(
+                "mesh",
+                format!("{n} positions but {} normals and {} uvs", normals.len(), uvs.len()),
+            ));
         }
         if triangles.is_empty() {
-            return Err("mesh: no triangles".into());
+            return Err(SceneError::invalid("mesh", "no triangles"));
         }
         if let Some(t) = triangles.iter().find(|t| t.iter().any(|&i| i as usize >= n)) {
-            return Err(format!("mesh: triangle {t:?} indexes past {n} vertices"));
+            return Err(SceneError::invalid("mesh", format!("triangle {t:?} indexes past {n} vertices")));
         }
         if positions.iter().any(|p| !p.is_finite()) {
-            return Err("mesh: non-finite vertex position".into());
+            return Err(SceneError::invalid("mesh", "non-finite vertex position"));
         }
         Ok(Mesh::build(positions, normals, uvs, triangles))
     }
@@ -257,10 +261,11 @@ fn vec3<T: Copy + Into<f64>>(s: &[T], i: usize) -> DVec3 {
 
 /// Loads a Wavefront OBJ (all models merged, faces triangulated). Vertex normals are
 /// required; texture coordinates are optional (zeros without). Errors name the file.
-pub fn load_obj(path: impl AsRef<Path>) -> Result<Mesh, String> {
+pub fn load_obj(path: impl AsRef<Path>) -> Result<Mesh, SceneError> {
     let path = path.as_ref();
     let name = path.display();
-    let (models, _materials) = tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS).map_err(|e| format!("{name}: {e}"))?;
+    let (models, _materials) = tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS)
+        .map_err(|source| SceneError::Obj { path: path.to_path_buf(), source })?;
     let (mut positions, mut normals, mut uvs, mut triangles) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for model in &models {
         let m = &model.mesh;
@@ -269,10 +274,11 @@ pub fn load_obj(path: impl AsRef<Path>) -> Result<Mesh, String> {
             continue;
         }
         if m.normals.len() != 3 * count {
-            return Err(format!("{name}: model '{}' has no vertex normals (vn)", model.name));
+            return Err(SceneError::invalid(name, format!("model '{}' has no vertex normals (vn)", model.name)));
         }
-        let base =
-            u32::try_from(positions.len() + count).map_err(|_| format!("{name}: too many vertices"))? - count as u32;
+        let base = u32::try_from(positions.len() + count)
+            .map_err(|_| SceneError::invalid(&name, "too many vertices"))?
+            - count as u32;
         for i in 0..count {
             positions.push(vec3(&m.positions, i));
             normals.push(vec3(&m.normals, i));
@@ -284,12 +290,12 @@ pub fn load_obj(path: impl AsRef<Path>) -> Result<Mesh, String> {
         }
         for t in m.indices.chunks_exact(3) {
             if t.iter().any(|&i| i as usize >= count) {
-                return Err(format!("{name}: face index past {count} vertices"));
+                return Err(SceneError::invalid(name, format!("face index past {count} vertices")));
             }
             triangles.push([t[0] + base, t[1] + base, t[2] + base]);
         }
     }
-    Mesh::new(positions, normals, uvs, triangles).map_err(|e| format!("{name}: {e}"))
+    Mesh::new(positions, normals, uvs, triangles).map_err(|e| e.within(name))
 }
 
 #[cfg(test)]
@@ -335,19 +341,21 @@ mod tests {
         let tri = vec![[0, 1, 2]];
         let p = vec![DVec3::ZERO, DVec3::X, DVec3::Y];
         assert!(Mesh::new(p.clone(), vec![DVec3::Z; 3], vec![DVec2::ZERO; 3], tri.clone()).is_ok());
-        assert!(Mesh::new(p.clone(), vec![DVec3::Z; 2], vec![DVec2::ZERO; 3], tri).is_err());
-        assert!(Mesh::new(p, vec![DVec3::Z; 3], vec![DVec2::ZERO; 3], vec![[0, 1, 3]]).is_err());
+        let mesh = |e: SceneError| matches!(e, SceneError::Invalid { part, .. } if part == "mesh");
+        assert!(Mesh::new(p.clone(), vec![DVec3::Z; 2], vec![DVec2::ZERO; 3], tri).is_err_and(mesh));
+        assert!(Mesh::new(p, vec![DVec3::Z; 3], vec![DVec2::ZERO; 3], vec![[0, 1, 3]]).is_err_and(mesh));
 
         let dir = std::env::temp_dir().join(format!("footprint-mesh-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let missing = dir.join("missing.obj");
         let err = load_obj(&missing).unwrap_err();
-        assert!(err.contains("missing.obj"), "{err}");
+        assert!(matches!(&err, SceneError::Obj { path, .. } if path == &missing), "{err:?}");
         let quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
         let bare = dir.join("bare.obj");
         std::fs::write(&bare, format!("{quad}f 1 2 3 4\n")).unwrap();
         let err = load_obj(&bare).unwrap_err();
-        assert!(err.contains("bare.obj") && err.contains("normals"), "{err}");
+        let named = matches!(&err, SceneError::Invalid { part, problem } if *part == bare.display().to_string() && problem.contains("normals"));
+        assert!(named, "{err:?}");
         let good = dir.join("good.obj");
         std::fs::write(&good, format!("{quad}vn 0 0 1\nf 1//1 2//1 3//1 4//1\n")).unwrap();
         let mesh = load_obj(&good).unwrap();

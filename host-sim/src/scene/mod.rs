@@ -5,6 +5,7 @@ pub mod camera;
 pub mod cubeface;
 pub mod differential;
 pub mod envmap;
+mod error;
 pub mod file;
 pub mod heights;
 pub mod hit;
@@ -16,3 +17,5 @@ pub mod shapes;
 #[cfg(test)]
 mod testing;
 pub mod world;
+
+pub use error::SceneError;

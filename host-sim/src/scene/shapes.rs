@@ -3,6 +3,7 @@
 //! its shape operator (the exact curvature of method.md section 2's dn_I), surface parameters
 //! (u, v) with their tangents, and tessellations of the analytic torus and sphere.
 
+use super::SceneError;
 use crate::scene::hit::{Hit, T_MIN};
 use crate::scene::mesh::{grid_mesh, Mesh};
 use crate::scene::roots::{quadratic, real_roots};
@@ -74,26 +75,26 @@ pub enum Shape {
 impl Shape {
     /// Checks an analytic shape's parameters: finite, positive sizes, unit axes (within 1e-9),
     /// torus major > minor. A mesh was checked by [`Mesh::new`].
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), SceneError> {
         let unit = |name: &str, a: DVec3| {
             if a.is_finite() && (a.length() - 1.0).abs() <= 1e-9 {
                 Ok(())
             } else {
-                Err(format!("{name} {a} is not a unit vector"))
+                Err(SceneError::invalid("shape", format!("{name} {a} is not a unit vector")))
             }
         };
         let positive = |name: &str, x: f64| {
             if x > 0.0 && x.is_finite() {
                 Ok(())
             } else {
-                Err(format!("{name} {x} is not positive and finite"))
+                Err(SceneError::invalid("shape", format!("{name} {x} is not positive and finite")))
             }
         };
         let finite = |name: &str, p: DVec3| {
             if p.is_finite() {
                 Ok(())
             } else {
-                Err(format!("{name} {p} is not finite"))
+                Err(SceneError::invalid("shape", format!("{name} {p} is not finite")))
             }
         };
         match self {
@@ -115,7 +116,7 @@ impl Shape {
                 if major > minor {
                     Ok(())
                 } else {
-                    Err(format!("torus major radius {major} is not above minor {minor}"))
+                    Err(SceneError::invalid("shape", format!("torus major radius {major} is not above minor {minor}")))
                 }
             }
             Shape::Plane { point, normal, extent } => {

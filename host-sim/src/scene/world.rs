@@ -1,6 +1,7 @@
 //! A scene made ready to render: camera, shape, bump map, cube map, rotation and the effect
 //! set the scene calls for. Every file is loaded and checked here, before any pixel.
 
+use super::SceneError;
 use crate::imaging::ToneMap;
 use crate::numeric::fragment::FragmentF64;
 use crate::scene::bump::BumpMap;
@@ -52,13 +53,13 @@ pub fn euler_deg(r: [f64; 3]) -> DMat3 {
 }
 
 /// Builds the world of `scene`, its resolution divided by `downscale` (>= 1).
-pub fn build(scene: Scene, downscale: u32) -> Result<World, String> {
+pub fn build(scene: Scene, downscale: u32) -> Result<World, SceneError> {
     let c = &scene.camera;
     let [w, h] = c.resolution.0;
     let d = downscale.max(1);
     let (w, h) = ((w / d).max(8), (h / d).max(8));
     let camera = Camera::look_at(w, h, c.fov_deg.0, dvec(c.eye), dvec(c.target), dvec(c.up))
-        .map_err(|e| format!("{}: [camera]: {e}", scene.name))?;
+        .map_err(|e| e.within(format_args!("{}: [camera]", scene.name)))?;
     let shape = match &scene.object {
         ObjectSpec::Sphere { centre, radius } => Shape::Sphere { centre: dvec(*centre), radius: radius.0 },
         ObjectSpec::Cylinder { base, axis, radius, height } => {
@@ -207,10 +208,10 @@ pub fn scenes_dir() -> PathBuf {
 }
 
 /// The built-in scene files, sorted by name.
-pub fn builtin_scenes() -> Result<Vec<PathBuf>, String> {
+pub fn builtin_scenes() -> Result<Vec<PathBuf>, SceneError> {
     let dir = scenes_dir();
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .map_err(SceneError::read(&dir))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
@@ -219,6 +220,6 @@ pub fn builtin_scenes() -> Result<Vec<PathBuf>, String> {
 }
 
 /// Loads and builds every scene before anything renders: one bad file stops the run.
-pub fn load_worlds(paths: &[PathBuf], quick: bool) -> Result<Vec<World>, String> {
+pub fn load_worlds(paths: &[PathBuf], quick: bool) -> Result<Vec<World>, SceneError> {
     paths.iter().map(|p| build(file::load(p)?, if quick { 4 } else { 1 })).collect()
 }

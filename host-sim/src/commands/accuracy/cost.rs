@@ -1,5 +1,6 @@
 //! Instructions per fragment: the measured loop (`footprint cost`), its build, and callgrind.
 
+use super::AccuracyError;
 use crate::numeric::convert::{self, HostNum};
 use crate::numeric::corpus;
 use crate::numeric::formats::{Format, TableMode};
@@ -58,8 +59,8 @@ pub const MEASUREMENT_PROFILE: [(&str, &str); 2] =
 
 impl CostBuild {
     /// This very binary (the quick study: CI measures the build it tests).
-    pub fn this() -> Result<Self, String> {
-        let exe = std::env::current_exe().map_err(|e| format!("current_exe: {e}"))?;
+    pub fn this() -> Result<Self, AccuracyError> {
+        let exe = std::env::current_exe().map_err(|e| AccuracyError::measure("current_exe", e))?;
         let profile =
             if cfg!(debug_assertions) { "with debug assertions: the test or dev profile" } else { "optimised" };
         Ok(CostBuild {
@@ -71,7 +72,7 @@ impl CostBuild {
     /// The measurement build: `footprint` built by cargo from this source tree with
     /// [`MEASUREMENT_PROFILE`] into `target/measure` (the first time takes minutes; later
     /// cargo finds it up to date).
-    pub fn measurement() -> Result<Self, String> {
+    pub fn measurement() -> Result<Self, AccuracyError> {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap_or(Path::new(".")).to_path_buf();
         let target = root.join("target/measure");
         let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
@@ -89,9 +90,9 @@ impl CostBuild {
             target.display()
         );
         eprintln!("footprint accuracy: the measurement build: {shown}");
-        let status = cmd.status().map_err(|e| format!("{}: {e}", Path::new(&cargo).display()))?;
+        let status = cmd.status().map_err(|e| AccuracyError::measure(Path::new(&cargo).display(), e))?;
         if !status.success() {
-            return Err(format!("the measurement build failed: {shown}"));
+            return Err(AccuracyError::measure("the measurement build", format!("failed: {shown}")));
         }
         Ok(CostBuild {
             exe: target.join("release/footprint"),
@@ -116,7 +117,7 @@ fn collected(
     effects: EffectSet,
     count: usize,
     profile: &Path,
-) -> Result<u64, String> {
+) -> Result<u64, AccuracyError> {
     let out = std::process::Command::new("valgrind")
         .args(["--tool=callgrind", &format!("--toggle-collect={MEASURED}")])
         .arg(format!("--callgrind-out-file={}", profile.display()))
@@ -125,20 +126,20 @@ fn collected(
         // instruction count of memcpy on the pipeline's values (12 per fragment here).
         .args(["cost", format.name(), mode.name(), effects.name(), &format!("{count:09}")])
         .output()
-        .map_err(|e| format!("valgrind: {e}"))?;
+        .map_err(|e| AccuracyError::measure("valgrind", e))?;
     let text = String::from_utf8_lossy(&out.stderr);
     let what =
         format!("callgrind of `{} cost {} {} {effects} {count}`", build.exe.display(), format.name(), mode.name());
     if !out.status.success() {
-        return Err(format!("{what} failed: {}", text.lines().last().unwrap_or("")));
+        return Err(AccuracyError::measure(what, format!("failed: {}", text.lines().last().unwrap_or(""))));
     }
     let n: u64 = text
         .lines()
         .find(|l| l.contains("Collected :"))
         .and_then(|l| l.rsplit(':').next()?.trim().parse().ok())
-        .ok_or_else(|| format!("{what}: no `Collected` line"))?;
+        .ok_or_else(|| AccuracyError::measure(&what, "no `Collected` line"))?;
     if n == 0 {
-        return Err(format!("{what}: nothing collected inside {MEASURED}"));
+        return Err(AccuracyError::measure(what, format!("nothing collected inside {MEASURED}")));
     }
     Ok(n)
 }
@@ -152,7 +153,7 @@ pub fn instructions(
     format: Format,
     mode: TableMode,
     effects: EffectSet,
-) -> Result<Option<f64>, String> {
+) -> Result<Option<f64>, AccuracyError> {
     if !valgrind_present() {
         return Ok(None);
     }
@@ -162,10 +163,11 @@ pub fn instructions(
     );
     let per = (b as f64 - a as f64) / 256.0;
     if (a as f64 - 64.0 * per).abs() > 200.0 {
-        return Err(format!(
-            "{} {} {effects}: {a} instructions for 64 fragments but {per:.0} per fragment differenced: the measured loop holds more than the pipeline",
-            format.name(),
-            mode.name()
+        return Err(AccuracyError::measure(
+            format_args!("{} {} {effects}", format.name(), mode.name()),
+            format!(
+                "{a} instructions for 64 fragments but {per:.0} per fragment differenced: the measured loop holds more than the pipeline"
+            ),
         ));
     }
     Ok(Some(per))
@@ -180,7 +182,7 @@ pub fn per_function(
     mode: TableMode,
     effects: EffectSet,
     count: usize,
-) -> Result<Option<String>, String> {
+) -> Result<Option<String>, AccuracyError> {
     if !valgrind_present() {
         return Ok(None);
     }

@@ -12,11 +12,13 @@ pub use cost::{cost_fragments, cost_loop, measured, CostBuild, MEASUREMENT_PROFI
 pub use measure::{accuracy, Accuracy};
 pub use table::Row;
 
+use crate::imaging::{self, WriteError};
 use crate::numeric::corpus;
 use crate::numeric::formats::{Format, TableMode};
 use crate::numeric::fragment::FragmentF64;
 use crate::numeric::hard;
 use crate::scene::world::{self, Params};
+use crate::scene::SceneError;
 use cost::{instructions, per_function, valgrind_present};
 use footprint_core::EffectSet;
 use std::fmt::Write as _;
@@ -34,6 +36,39 @@ pub const EFFECT_SETS: [EffectSet; 4] = [
 /// The label of the scene corpus's rows (each scene with its own effect set).
 pub const SCENES: &str = "scenes";
 
+/// Why `footprint accuracy` wrote no study.
+#[derive(Debug, thiserror::Error)]
+pub enum AccuracyError {
+    /// A built-in scene does not load.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// A file was not written.
+    #[error(transparent)]
+    Write(#[from] WriteError),
+    /// The CSV writer refused a row.
+    #[error("accuracy.csv: {0}")]
+    Csv(#[from] ::csv::Error),
+    /// plotters could not draw the Pareto plot.
+    #[error("pareto plot: {0}")]
+    Plot(String),
+    /// A cost measurement (the measurement build, valgrind, callgrind) failed or told
+    /// something that cannot be right.
+    #[error("{step}: {problem}")]
+    Measure {
+        /// The step (`callgrind of ...`, `the measurement build`).
+        step: String,
+        /// What went wrong.
+        problem: String,
+    },
+}
+
+impl AccuracyError {
+    /// [`AccuracyError::Measure`].
+    fn measure(step: impl std::fmt::Display, problem: impl std::fmt::Display) -> Self {
+        AccuracyError::Measure { step: step.to_string(), problem: problem.to_string() }
+    }
+}
+
 /// The corpus: fragments with the effect set each runs under.
 pub struct Corpus {
     /// Random fragments per effect set of [`EFFECT_SETS`] (with the hard cases).
@@ -44,7 +79,7 @@ pub struct Corpus {
 
 /// Builds the corpus from `seed`: `count` random fragments per effect set, every
 /// `stride`-th hit pixel of each built-in scene at the quick size, and the hard cases.
-pub fn corpus(seed: u64, count: usize, stride: usize) -> Result<Corpus, String> {
+pub fn corpus(seed: u64, count: usize, stride: usize) -> Result<Corpus, SceneError> {
     let mut synthetic = Vec::new();
     for (i, set) in EFFECT_SETS.iter().enumerate() {
         let mut frags = corpus::random_fragments(seed + i as u64, count, *set);
@@ -63,8 +98,8 @@ pub fn corpus(seed: u64, count: usize, stride: usize) -> Result<Corpus, String> 
 /// Runs the study and writes `accuracy.csv`, `accuracy.md`, `pareto.png` and `pareto.svg`
 /// into `out`.
 /// Returns the Markdown text.
-pub fn run(quick: bool, out: &Path) -> Result<String, String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+pub fn run(quick: bool, out: &Path) -> Result<String, AccuracyError> {
+    imaging::create_dir(out)?;
     let (count, stride) = if quick { (200, 97) } else { (2000, 13) };
     let corpus = corpus(2026, count, stride)?;
     let formats: Vec<Format> = Format::ALL.to_vec();
@@ -135,8 +170,8 @@ pub fn run(quick: bool, out: &Path) -> Result<String, String> {
         "### Operations per stage (one fragment, table 10)\n\n{OPS_NOTE}\n\n{}",
         crate::numeric::ops::table(&EFFECT_SETS)
     );
-    crate::imaging::write_atomic(&out.join("accuracy.csv"), &csv(&rows)?)?;
-    crate::imaging::write_atomic(&out.join("accuracy.md"), md.as_bytes())?;
+    imaging::write_atomic(&out.join("accuracy.csv"), &csv(&rows)?)?;
+    imaging::write_atomic(&out.join("accuracy.md"), md.as_bytes())?;
     plot::plot(&rows, out)?;
     Ok(md)
 }

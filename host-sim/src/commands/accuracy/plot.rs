@@ -1,7 +1,8 @@
 //! The Pareto plot of the study.
 
 use super::table::Row;
-use super::SCENES;
+use super::{AccuracyError, SCENES};
+use crate::imaging;
 use crate::numeric::formats::TableMode;
 use std::path::Path;
 
@@ -11,7 +12,7 @@ const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 /// The Pareto plot: angle error p99 against instructions per fragment on the scene corpus,
 /// one series per table size, as `pareto.png` and `pareto.svg` (plotters, text in DejaVu
 /// Sans). Without the font no plot is written (and the study says so).
-pub fn plot(rows: &[Row], dir: &Path) -> Result<(), String> {
+pub fn plot(rows: &[Row], dir: &Path) -> Result<(), AccuracyError> {
     use plotters::prelude::*;
     let pts: Vec<&Row> = rows.iter().filter(|r| r.effects == SCENES && r.instructions.is_some()).collect();
     if pts.is_empty() {
@@ -23,20 +24,20 @@ pub fn plot(rows: &[Row], dir: &Path) -> Result<(), String> {
         return Ok(());
     };
     plotters::style::register_font("sans-serif", FontStyle::Normal, Box::leak(font.into_boxed_slice()))
-        .map_err(|_| format!("{FONT}: not a usable font"))?;
+        .map_err(|_| AccuracyError::Plot(format!("{FONT}: not a usable font")))?;
     let mut svg = String::new();
     draw(SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area(), &pts)?;
-    crate::imaging::write_atomic(&dir.join("pareto.svg"), svg.as_bytes())?;
+    imaging::write_atomic(&dir.join("pareto.svg"), svg.as_bytes())?;
     let (w, h) = (900u32, 560u32);
     let mut rgb = vec![0u8; (w * h * 3) as usize];
     draw(BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(), &pts)?;
-    crate::imaging::write_png_rgb8(&dir.join("pareto.png"), w, h, &rgb)
+    Ok(imaging::write_png_rgb8(&dir.join("pareto.png"), w, h, &rgb)?)
 }
 
 fn draw<DB: plotters::prelude::DrawingBackend>(
     root: plotters::drawing::DrawingArea<DB, plotters::coord::Shift>,
     pts: &[&Row],
-) -> Result<(), String> {
+) -> Result<(), AccuracyError> {
     use plotters::prelude::*;
     let xs: Vec<f64> = pts.iter().filter_map(|r| r.instructions).collect();
     let ys: Vec<f64> = pts.iter().map(|r| r.accuracy.angle[0].max(1e-3)).collect();
@@ -44,7 +45,7 @@ fn draw<DB: plotters::prelude::DrawingBackend>(
         (xs.iter().cloned().fold(f64::INFINITY, f64::min) * 0.95, xs.iter().cloned().fold(0.0, f64::max) * 1.05);
     let (y0, y1) =
         (ys.iter().cloned().fold(f64::INFINITY, f64::min) * 0.5, ys.iter().cloned().fold(0.0, f64::max) * 2.0);
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| AccuracyError::Plot(e.to_string());
     root.fill(&WHITE).map_err(err)?;
     // The formats whose lod misses 0.01 level (p99) on the scenes, named in the caption.
     let mut coarse: Vec<&str> = pts.iter().filter(|r| r.accuracy.lod[1] >= 0.01).map(|r| r.format.name()).collect();

@@ -43,7 +43,7 @@ struct CsvRow<'a> {
 }
 
 /// The CSV of the rows, with a header line.
-pub fn csv(rows: &[Row]) -> Result<Vec<u8>, String> {
+pub fn csv(rows: &[Row]) -> Result<Vec<u8>, ::csv::Error> {
     let mut w = ::csv::Writer::from_writer(Vec::new());
     for r in rows {
         let a = &r.accuracy;
@@ -64,10 +64,9 @@ pub fn csv(rows: &[Row]) -> Result<Vec<u8>, String> {
             k_rel_p99: a.k_rel_p99,
             saturated_rate: a.flag_rates[0],
             instructions_per_fragment: r.instructions.map(|i| i.round() as u64),
-        })
-        .map_err(|e| format!("accuracy.csv: {e}"))?;
+        })?;
     }
-    w.into_inner().map_err(|e| format!("accuracy.csv: {e}"))
+    w.into_inner().map_err(|e| e.into_error().into())
 }
 
 /// The Markdown table of the rows of one corpus.

@@ -4,8 +4,8 @@
 use super::bench::{self, SetParameters, SET_TOP};
 use super::fields::{Kind, EXP_BITS};
 use super::record::Exported;
-use super::{Options, UNIT, UNIT_LATENCY, UNREACHABLE};
-use crate::imaging::write_atomic;
+use super::{Options, VectorsError, UNIT, UNIT_LATENCY, UNREACHABLE};
+use crate::imaging::{create_dir, write_atomic};
 use footprint_core::{EffectSet, Face, Flags, StageKind};
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
@@ -30,10 +30,15 @@ fn git_revision() -> String {
 
 /// Writes the set into `opts.out`: each file's vectors, header and bench, the set's top, the
 /// manifest (last: a folder with a manifest is a whole set).
-pub(super) fn write(exported: &Exported, opts: &Options, effects: EffectSet, origin: &Value) -> Result<(), String> {
+pub(super) fn write(
+    exported: &Exported,
+    opts: &Options,
+    effects: EffectSet,
+    origin: &Value,
+) -> Result<(), VectorsError> {
     let Exported { export: ex, word_bits, points: [m, t, p], constants } = exported;
     let out = &opts.out;
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    create_dir(out)?;
     let revision = git_revision();
     let entries = opts.table.entries().unwrap_or(0);
     let set = SetParameters { word_bits: *word_bits as u32, effects, entries, latency: UNIT_LATENCY };
@@ -104,6 +109,6 @@ pub(super) fn write(exported: &Exported, opts: &Options, effects: EffectSet, ori
         "unit": UNIT,
         "set_bench": top,
     });
-    let text = serde_json::to_string_pretty(&manifest).map_err(|e| e.to_string())? + "\n";
-    put("manifest.json", &text)
+    let text = serde_json::to_string_pretty(&manifest).map_err(|e| VectorsError::Internal(e.to_string()))? + "\n";
+    Ok(put("manifest.json", &text)?)
 }

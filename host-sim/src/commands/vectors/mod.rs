@@ -20,10 +20,12 @@ pub use fields::RawWord;
 pub use steer::steered_fragment;
 pub use trace::trace_fragment;
 
+use crate::imaging::WriteError;
 use crate::numeric::formats::Format;
 use crate::numeric::fragment::FragmentF64;
 use crate::numeric::hard;
 use crate::scene::world::{self, Params};
+use crate::scene::SceneError;
 use footprint_core::{EffectSet, Face, Flags, TableMode};
 use glam::{DMat3, DVec3};
 use rand::SeedableRng;
@@ -80,6 +82,37 @@ pub struct Options {
     pub require_coverage: Option<usize>,
 }
 
+/// Why `footprint vectors` (or `eval --trace`) exported nothing.
+#[derive(Debug, thiserror::Error)]
+pub enum VectorsError {
+    /// The RTL has no exact eigenvectors.
+    #[error("table exact: the RTL follows a table (10, 16, 32 or 64 entries)")]
+    ExactTable,
+    /// Vectors are raw bits: fixed point only.
+    #[error("format {}: vectors and traces need a fixed-point format (raw bits)", .0.name())]
+    NotFixed(Format),
+    /// `eval --trace`: the fragment's input saturates in the format.
+    #[error("{0}")]
+    Unrepresentable(String),
+    /// `--require-coverage N`: these flags, faces or table bins have fewer than N vectors.
+    #[error("coverage below {min}: {}", gaps.join(", "))]
+    Coverage {
+        /// The required count.
+        min: usize,
+        /// What falls short, with its count (`flag frame_fallback (3)`, `table bin 4 (0)`).
+        gaps: Vec<String>,
+    },
+    /// The scene does not load.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// A file was not written.
+    #[error(transparent)]
+    Write(#[from] WriteError),
+    /// The exporter contradicts itself (a bug).
+    #[error("internal error (a bug; please report it): {0}")]
+    Internal(String),
+}
+
 /// The fragment as the effect set runs it: a rotation (identity) and a bump (flat) where
 /// the set has them and the fragment does not.
 pub(super) fn completed(mut f: FragmentF64, effects: EffectSet) -> FragmentF64 {
@@ -93,13 +126,13 @@ pub(super) fn completed(mut f: FragmentF64, effects: EffectSet) -> FragmentF64 {
 }
 
 /// Runs an export and writes it; returns a one-line summary.
-pub fn run(opts: &Options) -> Result<String, String> {
+pub fn run(opts: &Options) -> Result<String, VectorsError> {
     let (fragments, effects, origin) = fragments(opts)?;
     let exported = export_format(&fragments, effects, opts.table, opts.format)?;
     let export = &exported.export;
-    let coverage = coverage_gaps(export, opts.require_coverage);
-    if !coverage.is_empty() {
-        return Err(format!("coverage below {}: {}", opts.require_coverage.unwrap_or(0), coverage.join(", ")));
+    let gaps = coverage_gaps(export, opts.require_coverage);
+    if !gaps.is_empty() {
+        return Err(VectorsError::Coverage { min: opts.require_coverage.unwrap_or(0), gaps });
     }
     manifest::write(&exported, opts, effects, &origin)?;
     let vectors: usize = export.stages.values().map(|s| s.count).sum();
@@ -114,7 +147,7 @@ pub fn run(opts: &Options) -> Result<String, String> {
 }
 
 /// The fragments of `opts` with their effect set and a description of their origin.
-fn fragments(opts: &Options) -> Result<(Vec<FragmentF64>, EffectSet, Value), String> {
+fn fragments(opts: &Options) -> Result<(Vec<FragmentF64>, EffectSet, Value), VectorsError> {
     let mut out = Vec::new();
     let (effects, origin) = match &opts.source {
         Source::Random { count, seed } => {

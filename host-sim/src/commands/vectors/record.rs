@@ -3,7 +3,7 @@
 //! with their flag, face and table-bin counts.
 
 use super::fields::{Field, RawWord, Vector, FLAG_BITS, M, P};
-use super::UNIT;
+use super::{VectorsError, UNIT};
 use crate::numeric::convert;
 use crate::numeric::formats::Format;
 use crate::numeric::fragment::FragmentF64;
@@ -41,7 +41,7 @@ impl Export {
         Export { stages: BTreeMap::new(), table_size, fragments: 0, unrepresentable: Vec::new() }
     }
 
-    fn add(&mut self, stage: &'static str, v: &Vector, bin: Option<usize>) -> Result<(), String> {
+    fn add(&mut self, stage: &'static str, v: &Vector, bin: Option<usize>) -> Result<(), VectorsError> {
         let t = self.table_size;
         let file = self.stages.entry(stage).or_insert_with(|| StageFile {
             fields: v.fields.clone(),
@@ -52,7 +52,7 @@ impl Export {
             bins: vec![0; t],
         });
         if file.fields != v.fields {
-            return Err(format!("internal: stage {stage} vectors with different fields"));
+            return Err(VectorsError::Internal(format!("stage {stage} vectors with different fields")));
         }
         file.lines.push_str(&v.line());
         file.lines.push('\n');
@@ -89,8 +89,12 @@ pub(super) fn export_format(
     effects: EffectSet,
     table: TableMode,
     format: Format,
-) -> Result<Exported, String> {
-    fn export<F: RawWord>(frags: &[FragmentF64], effects: EffectSet, table: TableMode) -> Result<Exported, String> {
+) -> Result<Exported, VectorsError> {
+    fn export<F: RawWord>(
+        frags: &[FragmentF64],
+        effects: EffectSet,
+        table: TableMode,
+    ) -> Result<Exported, VectorsError> {
         let export = footprint_core::with_effects!(effects, E => footprint_core::with_table!(table, V => export_with::<F, E, V>(frags)))?;
         Ok(Exported {
             export,
@@ -100,13 +104,13 @@ pub(super) fn export_format(
         })
     }
     if table == TableMode::Exact {
-        return Err("table exact: the RTL follows a table (10, 16, 32 or 64 entries)".into());
+        return Err(VectorsError::ExactTable);
     }
     match format {
         Format::Fx64 => export::<i64>(frags, effects, table),
         Format::Fx32 => export::<i32>(frags, effects, table),
         Format::Fx16 => export::<i16>(frags, effects, table),
-        f => Err(format!("format {}: vectors and traces need a fixed-point format (raw bits)", f.name())),
+        f => Err(VectorsError::NotFixed(f)),
     }
 }
 
@@ -153,7 +157,7 @@ impl Recorded for Exact {
     }
 }
 
-fn export_with<F: RawWord, E: Effects, V: Recorded>(frags: &[FragmentF64]) -> Result<Export, String> {
+fn export_with<F: RawWord, E: Effects, V: Recorded>(frags: &[FragmentF64]) -> Result<Export, VectorsError> {
     let mut export = Export::new(V::ENTRIES);
     for (i, f) in frags.iter().enumerate() {
         let (frag, conversion) = convert::fragment::<F>(f);
@@ -161,7 +165,10 @@ fn export_with<F: RawWord, E: Effects, V: Recorded>(frags: &[FragmentF64]) -> Re
             export.unrepresentable.push(format!("fragment {i}: an input saturates in {}", F::NAME));
             continue;
         }
-        fragment_vectors::<F, E, V>(&frag, &mut export).map_err(|e| format!("fragment {i}: {e}"))?;
+        fragment_vectors::<F, E, V>(&frag, &mut export).map_err(|e| match e {
+            VectorsError::Internal(why) => VectorsError::Internal(format!("fragment {i}: {why}")),
+            other => other,
+        })?;
         export.fragments += 1;
     }
     Ok(export)
@@ -173,7 +180,7 @@ struct Recorder<'a, V> {
     mode: std::marker::PhantomData<V>,
     /// The table bin of the fragment's r1 (none when isotropic or not reached).
     bin: Option<usize>,
-    error: Option<String>,
+    error: Option<VectorsError>,
 }
 
 impl<F: RawWord, V: Recorded> Sink<F> for Recorder<'_, V> {
@@ -260,7 +267,7 @@ fn stage_vector<F: RawWord, V: Recorded>(stage: &Stage<F>) -> (&'static str, Vec
 fn fragment_vectors<F: RawWord, E: Effects, V: Recorded>(
     f: &pipeline::Fragment<F>,
     ex: &mut Export,
-) -> Result<(), String> {
+) -> Result<(), VectorsError> {
     let mut rec = Recorder::<V> { export: ex, mode: std::marker::PhantomData, bin: None, error: None };
     let fp = pipeline::trace::<F, E, V, _>(f, &mut rec);
     let (bin, error) = (rec.bin, rec.error);
@@ -268,7 +275,7 @@ fn fragment_vectors<F: RawWord, E: Effects, V: Recorded>(
         return Err(e);
     }
     if fp != pipeline::footprint::<F, E, V>(f) {
-        return Err("internal: the traced footprint differs from the untraced one".into());
+        return Err(VectorsError::Internal("the traced footprint differs from the untraced one".into()));
     }
     let (m, p) = (M, P);
     let mut u = Vector::default();

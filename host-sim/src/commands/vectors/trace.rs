@@ -1,8 +1,8 @@
 //! `footprint eval --trace`: one fragment's stage vectors, decoded.
 
-use super::completed;
 use super::fields::{Kind, EXP_BITS};
 use super::record::{export_format, Exported};
+use super::{completed, VectorsError};
 use crate::numeric::formats::Format;
 use crate::numeric::fragment::FragmentF64;
 use footprint_core::{EffectSet, Face, Flags, TableMode};
@@ -11,11 +11,16 @@ use serde_json::{json, Value};
 /// The vectors of one fragment by stage, for `footprint eval --trace`: per stage, each
 /// vector's fields as `{"hex": raw bits, "value": decoded}` (a mantissa decoded with its
 /// block's exponent, a word at its point, an exponent or code as is).
-pub fn trace_fragment(f: &FragmentF64, effects: EffectSet, format: Format, table: TableMode) -> Result<Value, String> {
+pub fn trace_fragment(
+    f: &FragmentF64,
+    effects: EffectSet,
+    format: Format,
+    table: TableMode,
+) -> Result<Value, VectorsError> {
     let frags = [completed(*f, effects)];
     let Exported { export: ex, points: [m, _, p], .. } = export_format(&frags, effects, table, format)?;
     if let Some(e) = ex.unrepresentable.first() {
-        return Err(e.clone());
+        return Err(VectorsError::Unrepresentable(e.clone()));
     }
     let decode = |hex: &str, width: u32| {
         let bits = u128::from_str_radix(hex, 16).unwrap_or(0) as i128;
