@@ -118,18 +118,17 @@ fn a_broken_rule_is_found() {
          | `scene` | `numeric` | `numeric::reference` |\n| `experiment` | `scene` | |\n<!-- layering:end -->",
     )
     .expect("table");
-    let dir = std::env::temp_dir().join(format!("footprint-layering-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let tmp = tempfile::tempdir().expect("temporary directory");
+    let dir = tmp.path();
     std::fs::create_dir_all(dir.join("scene")).expect("mkdir");
     let file = dir.join("scene/a.rs");
     let write = |text: &str| std::fs::write(&file, text).expect("write");
     write("use crate::numeric::fragment::FragmentF64;\nuse crate::scene::world;\n");
-    assert_eq!(violations(&dir, &rules), Vec::<String>::new());
+    assert_eq!(violations(dir, &rules), Vec::<String>::new());
     write("use crate::{numeric::fragment, experiment::render};\n");
-    assert_eq!(violations(&dir, &rules), ["scene/a.rs: crate::experiment::render"]);
+    assert_eq!(violations(dir, &rules), ["scene/a.rs: crate::experiment::render"]);
     write("/// [`x`](crate::numeric::reference::footprint)\n#[cfg(test)]\nuse crate::experiment::x;\n");
-    assert_eq!(violations(&dir, &rules), ["scene/a.rs: crate::numeric::reference::footprint"]);
+    assert_eq!(violations(dir, &rules), ["scene/a.rs: crate::numeric::reference::footprint"]);
     write("use crate::with_format;\nuse crate::footprint_core::Face;\n");
-    assert_eq!(violations(&dir, &rules), Vec::<String>::new());
-    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(violations(dir, &rules), Vec::<String>::new());
 }

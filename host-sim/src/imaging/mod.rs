@@ -17,15 +17,7 @@ mod tests {
     use super::images::{MAGENTA, VIRIDIS};
     use super::*;
     use std::fs;
-    use std::path::{Path, PathBuf};
-
-    /// A fresh, empty directory for one test.
-    fn temp_dir(tag: &str) -> PathBuf {
-        let d = std::env::temp_dir().join(format!("footprint-{tag}-{}", std::process::id()));
-        let _ = fs::remove_dir_all(&d);
-        fs::create_dir_all(&d).expect("create test directory");
-        d
-    }
+    use std::path::Path;
 
     fn listing(dir: &Path) -> Vec<String> {
         let mut names: Vec<String> = fs::read_dir(dir)
@@ -103,7 +95,8 @@ mod tests {
     fn npy_files_follow_the_format() {
         // NumPy's format 1.0: magic, version, header length (little-endian u16), a dict
         // padded with spaces to a 64-byte boundary and ending in a newline, then the data.
-        let dir = temp_dir("npy");
+        let tmp = tempfile::tempdir().expect("temporary directory");
+        let dir = tmp.path();
         let p = dir.join("a.npy");
         let data = [1.0f32, 2.0, 3.0, 4.0, 5.0, -6.5];
         write_npy(&p, 2, 3, &data).expect("write npy");
@@ -122,30 +115,30 @@ mod tests {
         assert!(!dir.join("b.npy").exists());
         write_npy(&dir.join("c.npy"), 1, 3, &[1u8, 2, 3]).expect("write u8 npy");
         assert_eq!(fs::read(dir.join("c.npy")).expect("read").len() % 64, 3);
-        let _ = fs::remove_dir_all(&dir);
     }
 
     #[test]
     fn write_atomic_is_whole_or_nothing() {
-        let dir = temp_dir("atomic");
+        let tmp = tempfile::tempdir().expect("temporary directory");
+        let dir = tmp.path();
         let p = dir.join("out.bin");
         write_atomic(&p, b"first").expect("write");
         write_atomic(&p, b"second").expect("overwrite");
         assert_eq!(fs::read(&p).expect("read"), b"second");
-        assert_eq!(listing(&dir), vec!["out.bin".to_string()]);
+        assert_eq!(listing(dir), vec!["out.bin".to_string()]);
         let missing = dir.join("no-such-dir").join("out.bin");
         let e = write_atomic(&missing, b"x").expect_err("missing directory");
         assert!(matches!(&e, WriteError::Io { path, .. } if path == &missing), "{e}");
         let e = write_atomic(&dir.join(".."), b"x").expect_err("not a file");
         assert!(matches!(e, WriteError::NotAFile { .. }), "{e}");
         assert!(!dir.join("no-such-dir").exists());
-        assert_eq!(listing(&dir), vec!["out.bin".to_string()]);
-        let _ = fs::remove_dir_all(&dir);
+        assert_eq!(listing(dir), vec!["out.bin".to_string()]);
     }
 
     #[test]
     fn png_and_maps() {
-        let dir = temp_dir("png");
+        let tmp = tempfile::tempdir().expect("temporary directory");
+        let dir = tmp.path();
         let heat = heat_map(&[0.0, 0.5, 1.0, 2.0, f64::NAN, -1.0], 3, 2, 1.0);
         let shown = display(&heat, ToneMap::Clamp);
         assert!((shown[0][0] * 255.0 - f32::from(VIRIDIS[0][0])).abs() < 1e-3);
@@ -166,6 +159,5 @@ mod tests {
         assert!(write_png(&dir.join("bad.png"), &bad, ToneMap::Clamp).is_err());
         assert!(write_png_rgb8(&dir.join("bad.png"), 2, 2, &[0; 11]).is_err());
         assert!(!dir.join("bad.png").exists());
-        let _ = fs::remove_dir_all(&dir);
     }
 }

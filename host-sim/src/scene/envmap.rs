@@ -306,13 +306,6 @@ mod tests {
     use std::fs;
     use std::path::PathBuf;
 
-    fn temp_dir(tag: &str) -> PathBuf {
-        let d = std::env::temp_dir().join(format!("footprint-envmap-{tag}-{}", std::process::id()));
-        let _ = fs::remove_dir_all(&d);
-        fs::create_dir_all(&d).expect("create test directory");
-        d
-    }
-
     fn close(a: [f32; 3], b: [f32; 3], tol: f32) -> bool {
         (0..3).all(|k| (a[k] - b[k]).abs() <= tol)
     }
@@ -449,7 +442,8 @@ mod tests {
 
     #[test]
     fn loading_and_load_errors() {
-        let dir = temp_dir("load");
+        let tmp = tempfile::tempdir().expect("temporary directory");
+        let dir = tmp.path();
         let write = |name: &str, w: u32, h: u32, v: u8| {
             let p = dir.join(name);
             write_png_rgb8(&p, w, h, &vec![v; (3 * w * h) as usize]).expect("write test png");
@@ -472,42 +466,28 @@ mod tests {
         let read = |e: &SceneError, p: &Path| matches!(e, SceneError::Read { path, .. } if path == p);
         let image = |e: &SceneError, p: &Path| matches!(e, SceneError::Image { path, .. } if path == p);
         let invalid = |e: &SceneError, p: &Path| matches!(e, SceneError::Invalid { part, .. } if *part == p.display().to_string());
-        let expect_err = |paths: [&Path; 6], what: &str, needle: &Path, kind: &dyn Fn(&SceneError, &Path) -> bool| {
-            let e = CubeMap::load_faces(paths).err().unwrap_or_else(|| panic!("{what}: no error"));
-            assert!(kind(&e, needle), "{what}: {e:?}");
-        };
         let missing = dir.join("missing.png");
-        let mut p = paths;
-        p[3] = &missing;
-        expect_err(p, "missing file", &missing, &read);
-
         let truncated = dir.join("truncated.png");
         let bytes = fs::read(&faces[0]).expect("read test png");
         fs::write(&truncated, &bytes[..bytes.len() / 2]).expect("write truncated png");
-        let mut p = paths;
-        p[1] = &truncated;
-        expect_err(p, "truncated png", &truncated, &image);
-
         let text = dir.join("text.png");
         fs::write(&text, b"not an image").expect("write text");
-        let mut p = paths;
-        p[0] = &text;
-        expect_err(p, "not an image", &text, &image);
-
-        let wide = write("wide.png", 4, 2, 9);
-        let mut p = paths;
-        p[2] = &wide;
-        expect_err(p, "non-square", &wide, &invalid);
-
-        let odd = write("odd.png", 3, 3, 9);
-        let mut p = paths;
-        p[0] = &odd;
-        expect_err(p, "non-power-of-two", &odd, &invalid);
-
-        let big = write("big.png", 8, 8, 9);
-        let mut p = paths;
-        p[5] = &big;
-        expect_err(p, "mismatched", &big, &invalid);
+        let (wide, odd, big) = (write("wide.png", 4, 2, 9), write("odd.png", 3, 3, 9), write("big.png", 8, 8, 9));
+        type Kind<'a> = &'a dyn Fn(&SceneError, &Path) -> bool;
+        let bad: [(usize, &Path, &str, Kind<'_>); 6] = [
+            (3, &missing, "missing file", &read),
+            (1, &truncated, "truncated png", &image),
+            (0, &text, "not an image", &image),
+            (2, &wide, "non-square", &invalid),
+            (0, &odd, "non-power-of-two", &invalid),
+            (5, &big, "mismatched", &invalid),
+        ];
+        for (face, file, what, kind) in bad {
+            let mut p = paths;
+            p[face] = file;
+            let e = CubeMap::load_faces(p).err().unwrap_or_else(|| panic!("{what}: no error"));
+            assert!(kind(&e, file), "{what}: {e:?}");
+        }
 
         for bad in [0, 3, 16384] {
             let e = CubeMap::load_equirect(&eq, bad).err().unwrap_or_else(|| panic!("face_size {bad}: no error"));
@@ -517,6 +497,5 @@ mod tests {
         let cube = |e: SceneError| matches!(e, SceneError::Invalid { part, .. } if part == "cube map");
         assert!(CubeMap::from_faces(4, std::array::from_fn(|_| vec![[0.0; 3]; 15])).is_err_and(cube));
         assert!(CubeMap::from_faces(0, Default::default()).is_err_and(cube));
-        let _ = fs::remove_dir_all(&dir);
     }
 }

@@ -268,8 +268,8 @@ mod tests {
 
     #[test]
     fn height_maps_load_and_bad_files_name_themselves() {
-        let dir = std::env::temp_dir().join(format!("footprint-heights-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::tempdir().expect("temporary directory");
+        let dir = tmp.path();
         let load = |path: &Path| build(&BumpSource::HeightMap { path: path.to_path_buf(), height_scale: 1.0 }, 0, 0.5);
         // Brighter towards the top: H rises with v, so b1 = dH/dv > 0 away from the wrap.
         let good = dir.join("ramp.png");
@@ -300,6 +300,5 @@ mod tests {
             };
             assert!(named, "{}: {err:?}", path.display());
         }
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -345,8 +345,8 @@ mod tests {
         assert!(Mesh::new(p.clone(), vec![DVec3::Z; 2], vec![DVec2::ZERO; 3], tri).is_err_and(mesh));
         assert!(Mesh::new(p, vec![DVec3::Z; 3], vec![DVec2::ZERO; 3], vec![[0, 1, 3]]).is_err_and(mesh));
 
-        let dir = std::env::temp_dir().join(format!("footprint-mesh-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::tempdir().expect("temporary directory");
+        let dir = tmp.path();
         let missing = dir.join("missing.obj");
         let err = load_obj(&missing).unwrap_err();
         assert!(matches!(&err, SceneError::Obj { path, .. } if path == &missing), "{err:?}");
@@ -365,6 +365,5 @@ mod tests {
         assert!((hit.t - 2.0).abs() < 1e-12 && close(hit.unit_normal, DVec3::Z, 1e-12));
         // Without uvs the tangents are still a right-handed frame.
         assert!(hit.dp_du.cross(hit.dp_dv).dot(hit.normal) > 0.0);
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
