@@ -99,33 +99,17 @@ pub fn effects_of(f: &FragmentF64) -> EffectSet {
 /// Runs `$body` with `$F` bound to the word type of the run-time [`Format`] `$format`.
 #[macro_export]
 macro_rules! with_format {
-    ($format:expr, $F:ident => $body:expr) => {{
+    ($format:expr, $F:ident => $body:expr) => {
+        $crate::with_format!(@words $format, $F, $body,
+            F64: f64, F32: f32, F32fast: $crate::footprint_core::F32Fast, Fx64: i64, Fx32: i32, Fx16: i16)
+    };
+    (@words $format:expr, $F:ident, $body:expr, $($variant:ident: $word:ty),+) => {{
         use $crate::numeric::formats::Format;
         match $format {
-            Format::F64 => {
-                type $F = f64;
+            $(Format::$variant => {
+                type $F = $word;
                 $body
-            }
-            Format::F32 => {
-                type $F = f32;
-                $body
-            }
-            Format::F32fast => {
-                type $F = $crate::footprint_core::F32Fast;
-                $body
-            }
-            Format::Fx64 => {
-                type $F = i64;
-                $body
-            }
-            Format::Fx32 => {
-                type $F = i32;
-                $body
-            }
-            Format::Fx16 => {
-                type $F = i16;
-                $body
-            }
+            })+
         }
     }};
 }
