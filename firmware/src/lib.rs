@@ -15,10 +15,12 @@
 //! - Each result is reduced to a 64-bit digest of every output field's raw bits
 //!   ([`digest`]): face, uv, K mantissas and exponent, axes, major, probe count, lod, probe
 //!   step and flags (the mixed pipeline has no probe iterator yet).
-//! - [`run`] prints `result FORMAT EFFECTS INDEX DIGEST` per fragment and, when the counter
-//!   counts, `cost FORMAT EFFECTS TARGET MEDIAN MIN MAX` per batch (instructions per fragment,
-//!   net of the empty measuring window) and, when the target meters its stack,
-//!   `stack FORMAT EFFECTS TARGET BYTES` (the most any fragment of the batch used), then `done`.
+//! - [`run`] prints `result FORMAT EFFECTS TABLE INDEX DIGEST` per fragment and, when the
+//!   counter counts, `cost FORMAT EFFECTS TABLE TARGET MEDIAN MIN MAX` per batch (instructions
+//!   per fragment, net of the empty measuring window) and, when the target meters its stack,
+//!   `stack FORMAT EFFECTS TABLE TARGET BYTES` (the most any fragment of the batch used), then
+//!   `done`. FORMAT is [`mixed::Num::NAME`], EFFECTS [`EffectSet::name`] (e.g.
+//!   `aperture+curvature`), TABLE [`TableMode::name`] (`10` or `exact`): the core's spellings.
 //! - [`intmath_costs`] measures `footprint_core::intmath` instead, in the `intmath` images
 //!   (`firmware/intmath-costs`).
 #![no_std]
@@ -29,8 +31,8 @@ use core::fmt::{self, Write};
 
 pub mod intmath_costs;
 use core::hint::black_box;
-use footprint_core::mixed;
-use footprint_core::{F32Fast, Table, With};
+use footprint_core::mixed::{self, pipeline::Eigenvectors};
+use footprint_core::{EffectSet, Effects, Exact, F32Fast, Table, TableMode, With};
 
 /// Fragments per batch.
 pub const N: usize = 64;
@@ -38,7 +40,7 @@ pub const N: usize = 64;
 pub const SEED: u64 = 0x466f_6f74_7072_696e;
 /// Curvature and bump, no cube rotation.
 pub type CurvedBump = With<true, true, false>;
-/// The eigenvector mode of every run but the `+exact` one: the paper's 10-entry table.
+/// The eigenvector mode of every run but the `exact` one: the paper's 10-entry table.
 pub type Eig = Table<10>;
 
 /// 1 in Q62.
@@ -450,8 +452,11 @@ pub trait Pipeline {
     type Output;
     /// Label of the format in `result`, `cost` and `stack` lines.
     const FORMAT: &'static str;
-    /// Label of the effect set (and eigenvector mode) in `result`, `cost` and `stack` lines.
-    const EFFECTS: &'static str;
+    /// The effect set, whose [`name`](EffectSet::name) labels the lines after the format.
+    const EFFECTS: EffectSet;
+    /// The eigenvector mode, whose [`name`](TableMode::name) labels the lines after the
+    /// effect set.
+    const TABLE: TableMode;
     /// A fragment of the batch in the pipeline's format.
     fn input(raw: &RawFragment) -> Self::Input;
     /// `footprint_core::mixed::footprint` of this pipeline.
@@ -460,20 +465,23 @@ pub trait Pipeline {
     fn digest(fp: &Self::Output) -> u64;
 }
 
-/// Label of the aperture-only effect set.
-pub const APERTURE: &str = "aperture";
-/// Label of the aperture + curvature effect set.
-pub const CURVATURE: &str = "curvature";
-/// Label of the curvature + bump effect set.
-pub const CURVED_BUMP: &str = "curvature+bump";
-/// Label of every effect (curvature + bump + rotation): the headline.
-pub const FULL: &str = "curvature+bump+rotation";
-/// Label of every effect with exact eigenvectors (the mode that meets 1 degree on the
-/// scene corpus).
-pub const FULL_EXACT: &str = "curvature+bump+rotation+exact";
+/// An eigenvector type the firmware measures, with its run-time [`TableMode`] (as
+/// [`Effects::SET`](footprint_core::Effects::SET) is an effect set's).
+pub trait Eigen: Eigenvectors {
+    /// The mode whose [`name`](TableMode::name) labels the pipeline's lines.
+    const MODE: TableMode;
+}
+
+impl Eigen for Eig {
+    const MODE: TableMode = TableMode::Table10;
+}
+
+impl Eigen for Exact {
+    const MODE: TableMode = TableMode::Exact;
+}
 
 macro_rules! pipeline {
-    ($name:ident, $t:ty, $effects:ty, $eig:ty, $label:expr, $doc:expr) => {
+    ($name:ident, $t:ty, $effects:ty, $eig:ty, $doc:expr) => {
         #[doc = $doc]
         #[derive(Clone, Copy, Debug)]
         pub struct $name;
@@ -482,7 +490,8 @@ macro_rules! pipeline {
             type Input = mixed::Fragment<$t>;
             type Output = mixed::Footprint<$t>;
             const FORMAT: &'static str = <$t as mixed::Num>::NAME;
-            const EFFECTS: &'static str = $label;
+            const EFFECTS: EffectSet = <$effects as Effects>::SET;
+            const TABLE: TableMode = <$eig as Eigen>::MODE;
             fn input(raw: &RawFragment) -> mixed::Fragment<$t> {
                 raw.to::<$t>()
             }
@@ -502,12 +511,12 @@ macro_rules! pipelines {
         #[doc = concat!("The measured pipelines in `", stringify!($format), "`.")]
         pub mod $format {
             use super::super::*;
-            use footprint_core::{effects, eigen::Exact};
-            pipeline!(Aperture, $t, effects::Aperture, Eig, APERTURE, "Aperture only, table 10.");
-            pipeline!(Curvature, $t, effects::Curved, Eig, CURVATURE, "Aperture and curvature, table 10.");
-            pipeline!(CurvatureBump, $t, CurvedBump, Eig, CURVED_BUMP, "Curvature and bump, table 10.");
-            pipeline!(All, $t, effects::Full, Eig, FULL, "Every effect, table 10.");
-            pipeline!(AllExact, $t, effects::Full, Exact, FULL_EXACT, "Every effect, exact eigenvectors.");
+            use footprint_core::effects;
+            pipeline!(Aperture, $t, effects::Aperture, Eig, "Aperture only, table 10.");
+            pipeline!(Curvature, $t, effects::Curved, Eig, "Aperture and curvature, table 10.");
+            pipeline!(CurvatureBump, $t, CurvedBump, Eig, "Curvature and bump, table 10.");
+            pipeline!(All, $t, effects::Full, Eig, "Every effect, table 10.");
+            pipeline!(AllExact, $t, effects::Full, Exact, "Every effect, exact eigenvectors.");
         }
     )*};
 }
@@ -539,10 +548,10 @@ pub struct Formats {
     pub f64: bool,
 }
 
-/// Visits every pipeline the build runs: effect set by effect set (aperture, curvature,
-/// curvature + bump, every effect, every effect with exact eigenvectors), each in every
-/// format (fixed point first: fx32, fx16, fx64, then f32, f32fast, f64). Returns whether
-/// every visit went well.
+/// Visits every pipeline the build runs: effect set by effect set (aperture only, then
+/// curvature, bump and rotation added in turn, all with table 10), then every effect with
+/// exact eigenvectors, each in every format (fixed point first: fx32, fx16, fx64, then f32,
+/// f32fast, f64). Returns whether every visit went well.
 pub fn each_pipeline(v: &mut impl Visit, formats: Formats) -> bool {
     use pipelines::*;
     macro_rules! every_format {
@@ -573,7 +582,7 @@ pub fn each_pipeline(v: &mut impl Visit, formats: Formats) -> bool {
 /// ... overflow` if a fragment reached the bottom of the painted window (for the run script
 /// to fail on; the results stay comparable). Returns whether every count was valid.
 pub fn batch<P: Pipeline, C: Counter>(c: &mut C, target: &str, empty: u32, out: &mut dyn FnMut(&str)) -> bool {
-    let (format, effects) = (P::FORMAT, P::EFFECTS);
+    let (format, effects, table) = (P::FORMAT, P::EFFECTS.name(), P::TABLE.name());
     let mut costs = [0u32; N];
     let mut valid = true;
     let mut stack = Some(0u32);
@@ -588,21 +597,21 @@ pub fn batch<P: Pipeline, C: Counter>(c: &mut C, target: &str, empty: u32, out: 
             (Some(a), Some(b)) => Some(a.max(b)),
             _ => None,
         };
-        emit(out, format_args!("result {} {} {} {:016x}", format, effects, i, P::digest(&fp)));
+        emit(out, format_args!("result {} {} {} {} {:016x}", format, effects, table, i, P::digest(&fp)));
     }
     if C::COUNTS {
         sort(&mut costs);
         let median = (costs[N / 2 - 1] + costs[N / 2]) / 2;
         if valid {
-            emit(out, format_args!("cost {} {} {} {} {} {}", format, effects, target, median, costs[0], costs[N - 1]));
+            emit(out, format_args!("cost {format} {effects} {table} {target} {median} {} {}", costs[0], costs[N - 1]));
         } else {
-            emit(out, format_args!("cost {} {} {} wrapped", format, effects, target));
+            emit(out, format_args!("cost {} {} {} {} wrapped", format, effects, table, target));
         }
     }
     if C::METERS_STACK {
         match stack {
-            Some(bytes) => emit(out, format_args!("stack {} {} {} {}", format, effects, target, bytes)),
-            None => emit(out, format_args!("stack {} {} {} overflow", format, effects, target)),
+            Some(bytes) => emit(out, format_args!("stack {} {} {} {} {}", format, effects, table, target, bytes)),
+            None => emit(out, format_args!("stack {} {} {} {} overflow", format, effects, table, target)),
         }
     }
     valid

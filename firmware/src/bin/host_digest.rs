@@ -1,8 +1,9 @@
 //! The batch on the host (std): the same `result` lines as the firmware images, from the
 //! same library code, for `firmware/run` to compare against.
 //! `host-digest --show` prints a readable summary of the fx32 and f64 results instead;
-//! `host-digest --pipelines` prints `pipeline FORMAT EFFECTS TYPE` per measured pipeline, the
-//! type whose `Pipeline::footprint` entry `firmware/run` sizes in the images.
+//! `host-digest --pipelines` prints `pipeline FORMAT EFFECTS TABLE TYPE` per measured pipeline
+//! (in the order the images run them), the type whose `Pipeline::footprint` entry
+//! `firmware/run` sizes in the images.
 
 use footprint_core::mixed::{self, Num};
 use footprint_core::{Aperture, Effects, Full};
@@ -14,12 +15,13 @@ struct List;
 
 impl Visit for List {
     fn visit<P: Pipeline>(&mut self) -> bool {
-        println!("pipeline {} {} {}", P::FORMAT, P::EFFECTS, std::any::type_name::<P>());
+        println!("pipeline {} {} {} {}", P::FORMAT, P::EFFECTS, P::TABLE, std::any::type_name::<P>());
         true
     }
 }
 
-fn show<F: Num, E: Effects>(label: &str) {
+fn show<F: Num, E: Effects>() {
+    let label = format!("{} {}", F::NAME, E::SET);
     for i in 0..N {
         let fp = mixed::footprint::<F, E, Eig>(&raw_fragment(i).to::<F>());
         let flags: Vec<_> = fp.flags.names().collect();
@@ -38,10 +40,10 @@ fn show<F: Num, E: Effects>(label: &str) {
 
 fn main() {
     if std::env::args().nth(1).as_deref() == Some("--show") {
-        show::<i32, Aperture>("fx32 aperture");
-        show::<f64, Aperture>("f64 aperture");
-        show::<i32, Full>("fx32 curvature+bump+rotation");
-        show::<f64, Full>("f64 curvature+bump+rotation");
+        show::<i32, Aperture>();
+        show::<f64, Aperture>();
+        show::<i32, Full>();
+        show::<f64, Full>();
         return;
     }
     let all = Formats { f32: true, f64: true };
