@@ -838,110 +838,75 @@ pub enum Stage<F: Num> {
     Assembly { l1sq: Real<F>, l2sq: Real<F>, major: [F; 2], fs: u32, aniso: u32, out: Assembly<F>, flags: Flags },
 }
 
-/// The stages, in the order [`trace`] reaches them: the vocabulary of stage names
-/// (`hdl-tests/INTERFACE.md`, the files of `footprint vectors`, the RTL's modules).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum StageKind {
-    /// [`Stage::Frame`].
-    Frame,
-    /// [`Stage::Normal`].
-    Normal,
-    /// [`Stage::Reflect`].
-    Reflect,
-    /// [`Stage::Derivative`].
-    Derivative,
-    /// [`Stage::BumpDerivative`].
-    BumpDerivative,
-    /// [`Stage::Rotate`].
-    Rotate,
-    /// [`Stage::Face`].
-    Face,
-    /// [`Stage::Project`].
-    Project,
-    /// [`Stage::Jacobian`].
-    Jacobian,
-    /// [`Stage::Transform`].
-    Transform,
-    /// [`Stage::Factor`].
-    Factor,
-    /// [`Stage::Eigen`].
-    Eigen,
-    /// [`Stage::Assembly`].
-    Assembly,
-}
-
-impl StageKind {
-    /// Every stage, in pipeline order.
-    pub const ALL: [StageKind; 13] = [
-        StageKind::Frame,
-        StageKind::Normal,
-        StageKind::Reflect,
-        StageKind::Derivative,
-        StageKind::BumpDerivative,
-        StageKind::Rotate,
-        StageKind::Face,
-        StageKind::Project,
-        StageKind::Jacobian,
-        StageKind::Transform,
-        StageKind::Factor,
-        StageKind::Eigen,
-        StageKind::Assembly,
-    ];
-
-    /// The stage's name.
-    pub const fn name(self) -> &'static str {
-        match self {
-            StageKind::Frame => "frame",
-            StageKind::Normal => "normal",
-            StageKind::Reflect => "reflect",
-            StageKind::Derivative => "derivative",
-            StageKind::BumpDerivative => "bump_derivative",
-            StageKind::Rotate => "rotate",
-            StageKind::Face => "face",
-            StageKind::Project => "project",
-            StageKind::Jacobian => "jacobian",
-            StageKind::Transform => "transform",
-            StageKind::Factor => "factor",
-            StageKind::Eigen => "eigen",
-            StageKind::Assembly => "assembly",
+/// [`StageKind`] from one list of `Variant = "name"`, in pipeline order: the enum (each
+/// variant names the [`Stage`] variant of the same identifier), [`StageKind::ALL`] in that
+/// order, [`StageKind::name`], `FromStr` (and `Display`, serde) by that name, and
+/// [`Stage::kind`]. A new stage is one line of the list (and its [`Stage`] variant).
+macro_rules! stage_kinds {
+    ($($kind:ident = $name:literal,)+) => {
+        /// The stages, in the order [`trace`] reaches them: the vocabulary of stage names
+        /// (`hdl-tests/INTERFACE.md`, the files of `footprint vectors`, the RTL's modules).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum StageKind {
+            $(#[doc = concat!("[`Stage::", stringify!($kind), "`].")] $kind,)+
         }
-    }
+
+        impl StageKind {
+            /// Every stage, in pipeline order.
+            pub const ALL: [StageKind; [$($name),+].len()] = [$(StageKind::$kind),+];
+
+            /// The stage's name.
+            pub const fn name(self) -> &'static str {
+                match self {
+                    $(StageKind::$kind => $name,)+
+                }
+            }
+        }
+
+        spelled!(StageKind);
+
+        /// Reads a stage's [`name`](StageKind::name).
+        impl core::str::FromStr for StageKind {
+            type Err = UnknownName;
+
+            fn from_str(s: &str) -> Result<StageKind, UnknownName> {
+                lookup(s, &StageKind::ALL, StageKind::name)
+                    .ok_or(UnknownName { what: "stage", expected: stage_kinds!(@or [] $($name),+) })
+            }
+        }
+
+        impl<F: Num> Stage<F> {
+            /// Which stage this is.
+            pub const fn kind(&self) -> StageKind {
+                match self {
+                    $(Stage::$kind { .. } => StageKind::$kind,)+
+                }
+            }
+        }
+    };
+    // The names as a list for a message: `a, b or c`.
+    (@or [$($done:tt)*] $last:literal) => { concat!($($done)* $last) };
+    (@or [$($done:tt)*] $a:literal, $last:literal) => { concat!($($done)* $a, " or ", $last) };
+    (@or [$($done:tt)*] $a:literal, $($rest:literal),+) => { stage_kinds!(@or [$($done)* $a, ", ",] $($rest),+) };
 }
 
-spelled!(StageKind);
-
-/// Reads a stage's [`name`](StageKind::name).
-impl core::str::FromStr for StageKind {
-    type Err = UnknownName;
-
-    fn from_str(s: &str) -> Result<StageKind, UnknownName> {
-        lookup(s, &StageKind::ALL, StageKind::name).ok_or(UnknownName {
-            what: "stage",
-            expected: "frame, normal, reflect, derivative, bump_derivative, rotate, face, project, jacobian, transform, factor, eigen or assembly",
-        })
-    }
+stage_kinds! {
+    Frame = "frame",
+    Normal = "normal",
+    Reflect = "reflect",
+    Derivative = "derivative",
+    BumpDerivative = "bump_derivative",
+    Rotate = "rotate",
+    Face = "face",
+    Project = "project",
+    Jacobian = "jacobian",
+    Transform = "transform",
+    Factor = "factor",
+    Eigen = "eigen",
+    Assembly = "assembly",
 }
 
 impl<F: Num> Stage<F> {
-    /// Which stage this is.
-    pub const fn kind(&self) -> StageKind {
-        match self {
-            Stage::Frame { .. } => StageKind::Frame,
-            Stage::Normal { .. } => StageKind::Normal,
-            Stage::Reflect { .. } => StageKind::Reflect,
-            Stage::Derivative { .. } => StageKind::Derivative,
-            Stage::BumpDerivative { .. } => StageKind::BumpDerivative,
-            Stage::Rotate { .. } => StageKind::Rotate,
-            Stage::Face { .. } => StageKind::Face,
-            Stage::Project { .. } => StageKind::Project,
-            Stage::Jacobian { .. } => StageKind::Jacobian,
-            Stage::Transform { .. } => StageKind::Transform,
-            Stage::Factor { .. } => StageKind::Factor,
-            Stage::Eigen { .. } => StageKind::Eigen,
-            Stage::Assembly { .. } => StageKind::Assembly,
-        }
-    }
-
     /// The stage's name ([`StageKind::name`]).
     pub const fn name(&self) -> &'static str {
         self.kind().name()
