@@ -614,25 +614,24 @@ fn log2_f32(x: f32) -> f32 {
     (biased - 127 + high) as f32 + series
 }
 
-/// `floor(log2 |x|)` of a float: its biased exponent field when it is a normal number (one
-/// shift), libm's `ilogb` for zero, subnormals, infinities and NaN.
+/// `floor(log2 |x|)` of a float from its biased exponent field `biased` (all ones, `ones`,
+/// for infinities and NaN; bias `bias`): the field less the bias when it is a normal number
+/// (one shift), `libm` (libm's `ilogb`) for zero, subnormals, infinities and NaN.
 #[inline(always)]
-fn ilogb_f32(x: f32) -> i32 {
-    let biased = ((x.to_bits() >> 23) & 0xff) as i32;
-    if biased == 0 || biased == 0xff {
-        libm::ilogbf(x)
+fn ilogb(biased: i32, ones: i32, bias: i32, libm: impl FnOnce() -> i32) -> i32 {
+    if biased == 0 || biased == ones {
+        libm()
     } else {
-        biased - 127
+        biased - bias
     }
 }
 #[inline(always)]
+fn ilogb_f32(x: f32) -> i32 {
+    ilogb(((x.to_bits() >> 23) & 0xff) as i32, 0xff, 127, || libm::ilogbf(x))
+}
+#[inline(always)]
 fn ilogb_f64(x: f64) -> i32 {
-    let biased = ((x.to_bits() >> 52) & 0x7ff) as i32;
-    if biased == 0 || biased == 0x7ff {
-        libm::ilogb(x)
-    } else {
-        biased - 1023
-    }
+    ilogb(((x.to_bits() >> 52) & 0x7ff) as i32, 0x7ff, 1023, || libm::ilogb(x))
 }
 
 /// f32fast's root: micromath's bit-trick root, whose root of zero is not zero (2^-63), 0
@@ -712,6 +711,28 @@ mod tests {
         assert!(worst < 1.5e-7, "{worst}");
         for x in [0.0f32, -1.0, 1e-40, f32::INFINITY, f32::NAN] {
             assert_eq!(super::log2_f32(x).to_bits(), libm::log2f(x).to_bits(), "{x}");
+        }
+    }
+
+    /// The float formats' `floor(log2 |x|)` is libm's `ilogb` on every exponent field (zero,
+    /// subnormals, normals, infinities, NaN), both signs, low and high mantissas.
+    #[test]
+    fn ilogb_is_libms() {
+        for field in 0..=0xffu32 {
+            for m in [0, 1, 0x40_0000, 0x7f_ffff] {
+                for sign in [0, 1 << 31] {
+                    let x = f32::from_bits(sign | (field << 23) | m);
+                    assert_eq!(super::ilogb_f32(x), libm::ilogbf(x), "{x:e}");
+                }
+            }
+        }
+        for field in 0..=0x7ffu64 {
+            for m in [0, 1, 1 << 51, (1 << 52) - 1] {
+                for sign in [0, 1 << 63] {
+                    let x = f64::from_bits(sign | (field << 52) | m);
+                    assert_eq!(super::ilogb_f64(x), libm::ilogb(x), "{x:e}");
+                }
+            }
         }
     }
 
