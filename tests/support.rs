@@ -10,6 +10,11 @@ use glam::{DMat3, DQuat, DVec3};
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 
+// `soak_factor`, shared with core/tests/intmath.rs.
+#[path = "../core/tests/common/soak.rs"]
+mod soak;
+use soak::soak_factor;
+
 /// Generates `#[test] fn $test()` calling `$test(Format::X)` in one module per format.
 #[macro_export]
 macro_rules! format_tests {
@@ -34,19 +39,6 @@ pub fn config(cases: u32) -> ProptestConfig {
         cases: cases.saturating_mul(soak_factor()),
         failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("proptest-regressions"))),
         ..ProptestConfig::default()
-    }
-}
-
-/// How many times its cases each property test runs: `FOOTPRINT_SOAK_FACTOR` (set by `cargo
-/// xtask soak --factor N`), 1 when unset. core/tests/intmath.rs reads it the same way.
-pub fn soak_factor() -> u32 {
-    match std::env::var("FOOTPRINT_SOAK_FACTOR") {
-        Err(_) => 1,
-        Ok(v) => v
-            .parse()
-            .ok()
-            .filter(|&n| n > 0)
-            .unwrap_or_else(|| panic!("FOOTPRINT_SOAK_FACTOR must be a positive whole number, not `{v}`")),
     }
 }
 

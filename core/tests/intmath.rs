@@ -4,8 +4,12 @@
 //! `cargo test --release -p footprint-core --test intmath -- --ignored` also checks the
 //! reciprocal of every one of the 2^31 normalised divisors (about 10 s).
 
+#[path = "common/soak.rs"]
+mod soak;
+
 use footprint_core::intmath::{normalised_inverse, sqrt_floor, Reciprocal};
 use proptest::prelude::*;
+use soak::soak_factor;
 
 /// `trunc(a / d)` saturated to `i32`, by the plain 64-bit division.
 fn reference_quotient(a: i64, d: i32) -> (i32, bool) {
@@ -130,19 +134,6 @@ fn sqrt_around_every_square_on_a_grid() {
         }
     }
     assert_eq!(sqrt_floor(u64::MAX), u32::MAX);
-}
-
-/// `FOOTPRINT_SOAK_FACTOR` (`cargo xtask soak --factor N`), 1 when unset: the multiplier of
-/// every proptest's cases (tests/support.rs's `soak_factor`, which this crate cannot reach).
-fn soak_factor() -> u32 {
-    match std::env::var("FOOTPRINT_SOAK_FACTOR") {
-        Err(_) => 1,
-        Ok(v) => v
-            .parse()
-            .ok()
-            .filter(|&n| n > 0)
-            .unwrap_or_else(|| panic!("FOOTPRINT_SOAK_FACTOR must be a positive whole number, not `{v}`")),
-    }
 }
 
 proptest! {

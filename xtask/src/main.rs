@@ -311,9 +311,9 @@ fn costs(run: &mut Runner) {
 }
 
 /// `soak [--factor N] [--fuzz-seconds S]`: the workspace tests with every proptest's case
-/// count multiplied by N (FOOTPRINT_SOAK_FACTOR, read by tests/support.rs's `config` and
-/// core/tests/intmath.rs; PROPTEST_CASES for any test on proptest's default config), then
-/// each fuzz target for S seconds.
+/// count multiplied by N (FOOTPRINT_SOAK_FACTOR, read by core/tests/common/soak.rs, which
+/// tests/support.rs's `config` and core/tests/intmath.rs include; PROPTEST_CASES for any test
+/// on proptest's default config), then each fuzz target for S seconds.
 fn soak(run: &mut Runner, rest: &[&str]) -> Result<(), String> {
     let (mut factor, mut seconds) = (10u32, 600u32);
     let mut args = rest.iter();
