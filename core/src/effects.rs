@@ -120,41 +120,33 @@ impl core::str::FromStr for EffectSet {
 /// [`EffectSet`] `$set` (the host's dispatch: the matching pipeline, no runtime skipping).
 #[macro_export]
 macro_rules! with_effects {
-    ($set:expr, $E:ident => $body:expr) => {{
+    // One arm per (curvature, bump, rotation): the run-time triple and `With`'s parameters
+    // written once.
+    (@each $set:expr, $E:ident => $body:expr; $($c:literal $b:literal $r:literal),+) => {{
         let set: $crate::effects::EffectSet = $set;
         match (set.curvature, set.bump, set.rotation) {
-            (false, false, false) => {
-                type $E = $crate::effects::With<false, false, false>;
+            $(($c, $b, $r) => {
+                type $E = $crate::effects::With<$c, $b, $r>;
                 $body
-            }
-            (true, false, false) => {
-                type $E = $crate::effects::With<true, false, false>;
-                $body
-            }
-            (false, true, false) => {
-                type $E = $crate::effects::With<false, true, false>;
-                $body
-            }
-            (true, true, false) => {
-                type $E = $crate::effects::With<true, true, false>;
-                $body
-            }
-            (false, false, true) => {
-                type $E = $crate::effects::With<false, false, true>;
-                $body
-            }
-            (true, false, true) => {
-                type $E = $crate::effects::With<true, false, true>;
-                $body
-            }
-            (false, true, true) => {
-                type $E = $crate::effects::With<false, true, true>;
-                $body
-            }
-            (true, true, true) => {
-                type $E = $crate::effects::With<true, true, true>;
-                $body
-            }
+            })+
         }
     }};
+    ($set:expr, $E:ident => $body:expr) => {
+        $crate::with_effects!(@each $set, $E => $body; false false false, true false false,
+            false true false, true true false, false false true, true false true,
+            false true true, true true true)
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{EffectSet, Effects};
+
+    /// Every run-time set dispatches to the compile-time set of the same effects.
+    #[test]
+    fn with_effects_picks_the_matching_set() {
+        for set in EffectSet::ALL {
+            assert_eq!(crate::with_effects!(set, E => E::SET), set, "{set}");
+        }
+    }
 }
