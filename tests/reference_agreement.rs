@@ -3,7 +3,7 @@
 
 use crate::support::{self, assert_well_formed, effect_sets, fragments};
 use footprint_core::Flags;
-use footprint_sim::numeric::bounds::{bounds, Bounds};
+use footprint_sim::numeric::bounds::{bounds, cancellation, Bounds, CANCELLATION_LIMIT};
 use footprint_sim::numeric::compare::compare;
 use footprint_sim::numeric::formats::Format;
 use footprint_sim::numeric::fragment::{FootprintF64, FragmentF64};
@@ -51,6 +51,7 @@ pub(crate) fn within_bounds(
     b: &Bounds,
     resolution: f64,
 ) -> Result<(), TestCaseError> {
+    let b = &b.conditioned(f);
     let e = compare(fp, r);
     if e.face_mismatch || fp.flags & Flags::SATURATED.0 != 0 {
         return Ok(());
@@ -146,3 +147,43 @@ fn study_measures_table_and_format_errors() {
 }
 
 crate::format_tests!(agrees_with_reference, hard_cases_stay_within_bounds, core_issue_example);
+
+/// The survey behind decision 47 (`cargo test -p footprint-tests --release --test tests
+/// cancellation_survey -- --ignored --nocapture`): 200,000 fragments of
+/// [`agrees_with_reference`]'s strategy (a fixed seed), binned by [`cancellation`], each bin's
+/// worst K error as a share of the format's plain bound. Below [`CANCELLATION_LIMIT`] every
+/// format keeps its plain bound; beyond it fx16 does not, and [`Bounds::conditioned`] widens it.
+#[test]
+#[ignore = "a survey: minutes in the test profile"]
+fn cancellation_survey() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::TestRunner;
+    const FORMATS: [Format; 3] = [Format::Fx16, Format::Fx32, Format::F32];
+    let mut runner = TestRunner::deterministic();
+    let strategy = effect_sets().prop_flat_map(fragments);
+    let edges = [1.5, 2.0, 4.0, CANCELLATION_LIMIT, 16.0, 64.0, f64::INFINITY];
+    let mut bins = [(0usize, [0.0f64; 3]); 7];
+    for _ in 0..200_000 {
+        let f = strategy.new_tree(&mut runner).expect("a fragment").current();
+        let r = reference::footprint(&f);
+        if r.axes[0] < 1e-3 * 2.0 / f.face_size as f64 {
+            continue;
+        }
+        let bin = &mut bins[edges.iter().position(|e| cancellation(&f) <= *e).unwrap_or(6)];
+        bin.0 += 1;
+        for (worst, format) in bin.1.iter_mut().zip(FORMATS) {
+            let fp = support::core(&f, format);
+            let e = compare(&fp, &r);
+            if !e.face_mismatch && fp.flags & Flags::SATURATED.0 == 0 {
+                *worst = worst.max(e.k_rel / bounds(format).map_or(1.0, |b| b.k_rel));
+            }
+        }
+    }
+    println!("| cancellation up to | fragments | K rel / bound: fx16 | fx32 | f32 |\n|---|---|---|---|---|");
+    for (edge, (n, worst)) in edges.iter().zip(bins) {
+        println!("| {edge} | {n} | {:.2} | {:.2} | {:.2} |", worst[0], worst[1], worst[2]);
+    }
+    let below = bins[..4].iter().flat_map(|b| b.1).fold(0.0, f64::max);
+    let beyond = bins[4..].iter().map(|b| b.1[0]).fold(0.0, f64::max);
+    assert!(below <= 1.0 && beyond > 1.0, "below the limit {below:.2}, beyond it fx16 {beyond:.2}");
+}

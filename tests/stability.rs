@@ -36,7 +36,7 @@ fn check(f: &FragmentF64, format: Format, mode: TableMode, what: &str) -> Result
 }
 
 fn within_bounds(f: &FragmentF64, fp: &FootprintF64, format: Format) -> Result<(), TestCaseError> {
-    let Some(b) = bounds(format) else { return Ok(()) };
+    let Some(b) = bounds(format).map(|b| b.conditioned(f)) else { return Ok(()) };
     let r = reference::footprint(f);
     let guards = Flags::SATURATED.0 | Flags::DEGENERATE.0 | Flags::FRAME_FALLBACK.0 | Flags::FACE_TIE.0;
     if (fp.flags | r.flags) & guards != 0 || fp.face != r.face {

@@ -230,13 +230,19 @@ fn unit_scaled<const N: usize>(vs: [DVec3; N]) -> [DVec3; N] {
 /// puts its base vector's largest |component| near 1 (exact): a subnormal or huge v, n_I or
 /// h is computed as its scaled twin, not underflowed to a degenerate fragment.
 pub fn footprint(frag: &FragmentF64) -> FootprintF64 {
+    unscaled_footprint(&scaled(frag))
+}
+
+/// `frag` with each group scaled by the power of two [`footprint`] scales it by (exact):
+/// (v, dv/dx, dv/dy), (n_I, dn_I/dx, dn_I/dy) and h.
+pub fn scaled(frag: &FragmentF64) -> FragmentF64 {
     let mut scaled = *frag;
     [scaled.v, scaled.dv_dx, scaled.dv_dy] = unit_scaled([frag.v, frag.dv_dx, frag.dv_dy]);
     [scaled.n, scaled.dn_dx, scaled.dn_dy] = unit_scaled([frag.n, frag.dn_dx, frag.dn_dy]);
     if let Some(bump) = scaled.bump.as_mut() {
         [bump.h] = unit_scaled([bump.h]);
     }
-    unscaled_footprint(&scaled)
+    scaled
 }
 
 /// [`footprint`] of a fragment whose groups are already scaled.
