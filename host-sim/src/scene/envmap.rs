@@ -44,6 +44,22 @@ fn check_size(size: u32) -> Result<(), String> {
     }
 }
 
+/// The bilinear blend at texel-space point (`fx`, `fy`) (texel centres at whole numbers) of
+/// the four texels around it, as `texel` gives them (it wraps or clamps as its image does).
+fn bilinear_weighted(fx: f64, fy: f64, texel: impl Fn(i64, i64) -> [f32; 3]) -> [f32; 3] {
+    let (x0, y0) = (fx.floor(), fy.floor());
+    let (tx, ty) = (fx - x0, fy - y0);
+    let (x0, y0) = (x0 as i64, y0 as i64);
+    let mut acc = [0.0f64; 3];
+    for (dy, wy) in [(0, 1.0 - ty), (1, ty)] {
+        for (dx, wx) in [(0, 1.0 - tx), (1, tx)] {
+            let c = texel(x0 + dx, y0 + dy);
+            (0..3).for_each(|k| acc[k] += wx * wy * f64::from(c[k]));
+        }
+    }
+    acc.map(|c| c as f32)
+}
+
 /// A cube environment map: six square faces of `face_size` (a power of two) texels of linear
 /// RGB, each with a full mip chain (level 0 of `face_size` down to 1x1, each level the 2x2
 /// box average of the previous one).
@@ -180,17 +196,7 @@ impl CubeMap {
             let d = d.normalize();
             let fx = (d.x.atan2(-d.z) + PI) / (2.0 * PI) * f64::from(w) - 0.5;
             let fy = (FRAC_PI_2 - d.y.clamp(-1.0, 1.0).asin()) / PI * f64::from(h) - 0.5;
-            let (x0, y0) = (fx.floor(), fy.floor());
-            let (tx, ty) = (fx - x0, fy - y0);
-            let (x0, y0) = (x0 as i64, y0 as i64);
-            let mut acc = [0.0f64; 3];
-            for (dy, wy) in [(0, 1.0 - ty), (1, ty)] {
-                for (dx, wx) in [(0, 1.0 - tx), (1, tx)] {
-                    let c = at(x0 + dx, y0 + dy);
-                    (0..3).for_each(|k| acc[k] += wx * wy * f64::from(c[k]));
-                }
-            }
-            acc.map(|c| c as f32)
+            bilinear_weighted(fx, fy, at)
         };
         let s = face_size as usize;
         let faces = std::array::from_fn(|f| {
@@ -257,17 +263,7 @@ impl CubeMap {
         let s = f64::from(self.face_size >> level);
         let fx = (uv[0] + 1.0) * 0.5 * s - 0.5;
         let fy = (uv[1] + 1.0) * 0.5 * s - 0.5;
-        let (x0, y0) = (fx.floor(), fy.floor());
-        let (tx, ty) = (fx - x0, fy - y0);
-        let (x0, y0) = (x0 as i64, y0 as i64);
-        let mut acc = [0.0f64; 3];
-        for (dy, wy) in [(0, 1.0 - ty), (1, ty)] {
-            for (dx, wx) in [(0, 1.0 - tx), (1, tx)] {
-                let c = self.texel_seamless(face, level, x0 + dx, y0 + dy);
-                (0..3).for_each(|k| acc[k] += wx * wy * f64::from(c[k]));
-            }
-        }
-        acc.map(|c| c as f32)
+        bilinear_weighted(fx, fy, |x, y| self.texel_seamless(face, level, x, y))
     }
 
     /// Trilinear sample: `lod` clamped to [0, levels - 1] (NaN as 0), the linear blend of the
