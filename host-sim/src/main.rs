@@ -76,9 +76,13 @@ enum Command {
         #[arg(long, default_value = "10", value_parser = vocabulary(&TableMode::ALL[..4], TableMode::name))]
         table: TableMode,
         /// Fail unless every reachable flag, face and table bin has at least this many unit
-        /// vectors.
+        /// vectors (with --boundary, also every boundary rule a vector below, on and above).
         #[arg(long)]
         require_coverage: Option<usize>,
+        /// Add directed vectors on every table split, face tie, power of two of the N rule,
+        /// clamp and guard threshold, and one unit either side.
+        #[arg(long)]
+        boundary: bool,
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
@@ -216,15 +220,27 @@ fn main() -> ExitCode {
             footprint_sim::commands::accuracy::cost_loop(format, table, effects, count);
             ExitCode::SUCCESS
         }
-        Command::Vectors { scene, stride, random, seed, effects, hard, format, table, require_coverage, out } => {
+        Command::Vectors {
+            scene,
+            stride,
+            random,
+            seed,
+            effects,
+            hard,
+            format,
+            table,
+            require_coverage,
+            boundary,
+            out,
+        } => {
             use footprint_sim::commands::vectors::{self, Options, Source};
             let source = match (scene, random) {
                 (Some(path), _) => Source::Scene { path, stride },
                 (None, Some(count)) => Source::Random { count, seed },
-                (None, None) if hard => Source::HardOnly,
-                (None, None) => return fail("vectors: give --scene, --random N or --hard"),
+                (None, None) if hard || boundary => Source::HardOnly,
+                (None, None) => return fail("vectors: give --scene, --random N, --hard or --boundary"),
             };
-            let opts = Options { source, hard, format, table, effects, out, require_coverage };
+            let opts = Options { source, hard, format, table, effects, out, require_coverage, boundary };
             match vectors::run(&opts) {
                 Ok(summary) => {
                     println!("{summary}");

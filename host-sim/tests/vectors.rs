@@ -239,6 +239,56 @@ fn coverage_is_counted_and_required() {
     assert!(!out.exists());
 }
 
+/// `--boundary`: every split of every table size, every face tie, every power of two of the
+/// N rule and every clamp, on the boundary and one unit either side, counted per rule; and
+/// one point checked by hand.
+#[test]
+fn boundary_vectors_lie_on_every_split_tie_and_clamp() {
+    for (format, table) in [("fx16", 10), ("fx32", 16), ("fx32", 64), ("fx64", 32)] {
+        let t = table.to_string();
+        let (code, err, out) =
+            vectors(&format!("boundary-{format}-{t}"), &["--boundary", "--format", format, "--table", &t]);
+        assert_eq!(code, 0, "{err}");
+        let m = manifest(&out);
+        let rules = |stage: &str| {
+            m["files"].as_array().unwrap().iter().find(|f| f["stage"] == stage).unwrap()["boundary"].clone()
+        };
+        let sides = |v: &Value| ["below", "on", "above"].map(|s| v[s].as_u64().unwrap());
+        let eigen = rules("eigen");
+        for k in 0..table - 1 {
+            assert_eq!(sides(&eigen[format!("eigen split {k}")]), [4, 4, 4], "{format} T {table} split {k}");
+        }
+        assert!(eigen[format!("eigen split {}", table - 1)].is_null());
+        for tie in ["x=y", "y=z", "x=z"] {
+            assert_eq!(sides(&rules("face")[format!("face tie {tie}")]), [8, 8, 8]);
+            assert_eq!(sides(&rules("unit")[format!("face tie {tie}")]), [8, 8, 8]);
+        }
+        let assembly = rules("assembly");
+        assert_eq!(sides(&assembly["assembly N 2^0"]), [0, 1, 1]);
+        for k in 1..=16 {
+            assert_eq!(sides(&assembly[format!("assembly N 2^{k}")]), [1, 1, 1], "N 2^{k}");
+        }
+        for a in 0..=15 {
+            assert_eq!(sides(&assembly[format!("assembly aniso clamp {a}")]), [1, 1, 1], "aniso {a}");
+        }
+        assert_eq!(sides(&rules("frame")["frame fallback"]), [2, 0, 2]);
+    }
+    // By hand: T = 10's split 4 lies at 2g = 45 degrees, where sin = cos, so (D, B) = (1, 1)
+    // scaled to 2^30 - 2: F's rows u = (B, 1 - D) = (0x3ffffffe, 0xc0000003) and v = (D + 1,
+    // B) = (0x3fffffff, 0x3ffffffe). On the split the count stays 4: r1 is table entry 4,
+    // theta = 4 * 90/18 = 20 degrees, (sin, cos) 20 degrees at 30 fraction bits.
+    let (code, err, out) = vectors("boundary-hand", &["--boundary", "--effects", "aperture"]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(out.join("eigen.hex")).unwrap();
+    let on = text
+        .lines()
+        .find(|l| l.starts_with("3ffffffe c0000003 00000000 00000000 3fffffff 3ffffffe 00000000 00000000 00000000 "))
+        .expect("split 4 point");
+    let round = |x: f64| format!("{:08x}", (x * 2f64.powi(30)).round() as i64);
+    let (sin, cos) = (round(20f64.to_radians().sin()), round(20f64.to_radians().cos()));
+    assert!(on.ends_with(&format!(" {sin} {cos} 000")), "{on}: major ({sin}, {cos})");
+}
+
 /// The replaced formats' names export their successors (decision 42).
 #[test]
 fn todays_names_are_aliases_of_their_successors() {
@@ -274,7 +324,7 @@ fn bad_flags_are_errors_and_write_nothing() {
         ("float", &["--random", "5", "--format", "f32"][..], 1, "fixed-point"),
         ("table", &["--random", "5", "--table", "12"][..], 2, "[possible values: 10, 16, 32, 64]"),
         ("exact", &["--random", "5", "--table", "exact"][..], 2, "[possible values: 10, 16, 32, 64]"),
-        ("source", &[][..], 1, "--scene, --random N or --hard"),
+        ("source", &[][..], 1, "--scene, --random N, --hard or --boundary"),
         ("effects", &["--random", "5", "--effects", "glitter"][..], 2, "unknown effect"),
         ("both", &["--random", "5", "--scene", "scenes/water.toml"][..], 2, "cannot be used with"),
         ("scene", &["--scene", "no/such.toml"][..], 1, "no/such.toml"),

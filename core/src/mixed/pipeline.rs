@@ -983,6 +983,44 @@ fn traced_to_face<F: Num, E: Effects, S: Sink<F>>(
     }
 }
 
+/// Single stages run from chosen inputs, told as [`trace`] tells them: the directed vectors
+/// of `footprint vectors --boundary` put a stage exactly on a table split, a face tie or a
+/// clamp, which no fragment's rounded values reach exactly. Each is the stage function and
+/// the flags it raised, nothing else.
+pub mod alone {
+    use super::*;
+
+    /// Step 1, [`frame`] of n_I's and h's mantissas.
+    pub fn frame<F: Num>(n: &[F; 3], h: &[F; 3]) -> Stage<F> {
+        let mut flags = Flags::NONE;
+        let frame = super::frame(n, h, &mut flags);
+        Stage::Frame { n: *n, h: *h, frame, flags }
+    }
+
+    /// Step 5, [`select_face`] of a ray.
+    pub fn face<F: Num>(ray: &Block<F, 3>) -> Stage<F> {
+        let mut flags = Flags::NONE;
+        let sample = select_face(ray, &mut flags);
+        Stage::Face { ray: *ray, sample, flags }
+    }
+
+    /// Steps 6-9, [`eigen`] of F.
+    pub fn eigen<F: Num, E: Effects, V: Eigenvectors>(f: &Block<F, 8>) -> Stage<F> {
+        let mut flags = Flags::NONE;
+        let eigen = super::eigen::<F, E, V>(f, &mut flags);
+        Stage::Eigen { f: *f, eigen, flags }
+    }
+
+    /// Steps 9-10, [`assembly`] of the eigenvalues, with fs and aniso clamped as [`trace`]
+    /// clamps them.
+    pub fn assembly<F: Num>(l1sq: &Real<F>, l2sq: &Real<F>, major: &[F; 2], fs: u32, aniso: u32) -> Stage<F> {
+        let mut flags = Flags::NONE;
+        let (fs, aniso) = (fs.min(30), aniso.min(16));
+        let out = super::assembly(l1sq, l2sq, major, fs, aniso, &mut flags);
+        Stage::Assembly { l1sq: *l1sq, l2sq: *l2sq, major: *major, fs, aniso, out, flags }
+    }
+}
+
 /// The footprint of one fragment in the mixed pipeline with effect set `E` and eigenvector
 /// mode `V`. A non-finite float input gives the degenerate output with `saturated`; a float
 /// run that overflows has its non-finite outputs saturated and flagged.

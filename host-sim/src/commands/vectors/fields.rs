@@ -17,6 +17,8 @@ pub(super) const FLAG_BITS: u32 = 9;
 pub trait RawWord: HostNum {
     /// The raw two's-complement word.
     fn raw(self) -> i128;
+    /// The word of a raw value, if it fits.
+    fn from_raw(raw: i128) -> Option<Self>;
 }
 
 macro_rules! raw_word {
@@ -24,6 +26,9 @@ macro_rules! raw_word {
         impl RawWord for $t {
             fn raw(self) -> i128 {
                 self as i128
+            }
+            fn from_raw(raw: i128) -> Option<Self> {
+                <$t>::try_from(raw).ok()
             }
         }
     )*};

@@ -2,6 +2,7 @@
 //! ([`bench`](super::bench)), the set's top, and `manifest.json`, all from the field tables.
 
 use super::bench::{self, SetParameters, SET_TOP};
+use super::boundary::Side;
 use super::fields::{Kind, EXP_BITS};
 use super::record::Exported;
 use super::{Options, VectorsError, UNIT, UNIT_LATENCY, UNREACHABLE};
@@ -67,6 +68,17 @@ pub(super) fn write(
         let faces: BTreeMap<&str, usize> =
             Face::ALL.iter().map(|f| (f.name(), file.faces[f.code() as usize])).collect();
         let has_bins = file.bins.iter().any(|c| *c > 0);
+        let boundary: BTreeMap<&str, Value> = ex
+            .boundary
+            .iter()
+            .filter(|((s, _), _)| s == stage)
+            .map(|((_, rule), counts)| {
+                (
+                    rule.as_str(),
+                    json!(Side::ALL.iter().map(|s| (s.name(), counts[*s as usize])).collect::<BTreeMap<_, _>>()),
+                )
+            })
+            .collect();
         files.push(json!({
             "stage": stage,
             "file": name,
@@ -77,6 +89,7 @@ pub(super) fn write(
             "saturated": file.flags[0],
             "faces": if has_faces { json!(faces) } else { Value::Null },
             "table_bins": if has_bins { json!(file.bins) } else { Value::Null },
+            "boundary": if boundary.is_empty() { Value::Null } else { json!(boundary) },
             "module": format!("fp_{stage}"),
             "parameters": parameters.iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
             "header": header,

@@ -10,6 +10,7 @@
 //! for `eval --trace`.
 
 mod bench;
+mod boundary;
 mod fields;
 mod manifest;
 mod record;
@@ -26,6 +27,7 @@ use crate::numeric::fragment::FragmentF64;
 use crate::numeric::hard;
 use crate::scene::world::{self, Params};
 use crate::scene::SceneError;
+use boundary::Side;
 use footprint_core::{EffectSet, Face, Flags, TableMode};
 use glam::{DMat3, DVec3};
 use rand::SeedableRng;
@@ -78,8 +80,12 @@ pub struct Options {
     pub effects: EffectSet,
     /// Output folder.
     pub out: PathBuf,
-    /// Fail unless every reachable flag, face and table bin has this many unit vectors.
+    /// Fail unless every reachable flag, face and table bin has this many unit vectors (and,
+    /// with `boundary`, every boundary rule a vector on each side).
     pub require_coverage: Option<usize>,
+    /// Add the directed boundary vectors (`boundary`): every table split, face tie, power of
+    /// two of the N rule, clamp and guard threshold, on it and one unit either side.
+    pub boundary: bool,
 }
 
 /// Why `footprint vectors` (or `eval --trace`) exported nothing.
@@ -128,7 +134,13 @@ pub(super) fn completed(mut f: FragmentF64, effects: EffectSet) -> FragmentF64 {
 /// Runs an export and writes it; returns a one-line summary.
 pub fn run(opts: &Options) -> Result<String, VectorsError> {
     let (fragments, effects, origin) = fragments(opts)?;
-    let exported = export_format(&fragments, effects, opts.table, opts.format)?;
+    let points: Option<Vec<_>> = opts.boundary.then(|| {
+        // f64 holds the one-unit moves of fx64's mantissas only up to its own 52 bits.
+        let mut points = boundary::face_fragments(opts.format.mantissa_bits().min(50) as i32);
+        points.iter_mut().for_each(|p| p.fragment = completed(p.fragment, effects));
+        points
+    });
+    let exported = export_format(&fragments, points.as_deref(), effects, opts.table, opts.format)?;
     let export = &exported.export;
     let gaps = coverage_gaps(export, opts.require_coverage);
     if !gaps.is_empty() {
@@ -196,6 +208,13 @@ fn coverage_gaps(ex: &Export, min: Option<usize>) -> Vec<String> {
     for (j, c) in unit.bins.iter().enumerate() {
         if *c < min {
             gaps.push(format!("table bin {j} ({c})"));
+        }
+    }
+    for ((stage, rule), counts) in &ex.boundary {
+        for side in Side::ALL {
+            if counts[side as usize] == 0 && !boundary::ABSENT.contains(&(rule.as_str(), side)) {
+                gaps.push(format!("{stage}: {rule} {} (0)", side.name()));
+            }
         }
     }
     gaps

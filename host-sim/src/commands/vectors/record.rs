@@ -2,6 +2,7 @@
 //! its vector (the field table of [`fields`](super::fields)), the vectors gathered per file
 //! with their flag, face and table-bin counts.
 
+use super::boundary::{self, FragmentPoint, Side};
 use super::fields::{Field, RawWord, Vector, FLAG_BITS, M, P};
 use super::{VectorsError, UNIT};
 use crate::numeric::convert;
@@ -34,11 +35,23 @@ pub(super) struct Export {
     pub(super) fragments: usize,
     /// Fragments the format cannot represent (reported, not exported).
     pub(super) unrepresentable: Vec<String>,
+    /// Per file and boundary rule, its directed vectors below, on and above the boundary.
+    pub(super) boundary: BTreeMap<(&'static str, String), [usize; 3]>,
 }
 
 impl Export {
     fn new(table_size: usize) -> Self {
-        Export { stages: BTreeMap::new(), table_size, fragments: 0, unrepresentable: Vec::new() }
+        Export {
+            stages: BTreeMap::new(),
+            table_size,
+            fragments: 0,
+            unrepresentable: Vec::new(),
+            boundary: BTreeMap::new(),
+        }
+    }
+
+    fn count_boundary(&mut self, stage: &'static str, rule: &str, side: Side) {
+        self.boundary.entry((stage, rule.to_string())).or_default()[side as usize] += 1;
     }
 
     fn add(&mut self, stage: &'static str, v: &Vector, bin: Option<usize>) -> Result<(), VectorsError> {
@@ -86,16 +99,18 @@ pub(super) struct Exported {
 /// fixed formats only; the RTL has tables only.
 pub(super) fn export_format(
     frags: &[FragmentF64],
+    points: Option<&[FragmentPoint]>,
     effects: EffectSet,
     table: TableMode,
     format: Format,
 ) -> Result<Exported, VectorsError> {
     fn export<F: RawWord>(
         frags: &[FragmentF64],
+        points: Option<&[FragmentPoint]>,
         effects: EffectSet,
         table: TableMode,
     ) -> Result<Exported, VectorsError> {
-        let export = footprint_core::with_effects!(effects, E => footprint_core::with_table!(table, V => export_with::<F, E, V>(frags)))?;
+        let export = footprint_core::with_effects!(effects, E => footprint_core::with_table!(table, V => export_with::<F, E, V>(frags, points)))?;
         Ok(Exported {
             export,
             word_bits: F::BITS,
@@ -107,22 +122,24 @@ pub(super) fn export_format(
         return Err(VectorsError::ExactTable);
     }
     match format {
-        Format::Fx64 => export::<i64>(frags, effects, table),
-        Format::Fx32 => export::<i32>(frags, effects, table),
-        Format::Fx16 => export::<i16>(frags, effects, table),
+        Format::Fx64 => export::<i64>(frags, points, effects, table),
+        Format::Fx32 => export::<i32>(frags, points, effects, table),
+        Format::Fx16 => export::<i16>(frags, points, effects, table),
         f => Err(VectorsError::NotFixed(f)),
     }
 }
 
 /// What the exporter reads of an eigenvector mode: the table bin of r1 and the table's
 /// constants (none for exact eigenvectors, which the RTL does not implement).
-trait Recorded: Eigenvectors {
+pub(super) trait Recorded: Eigenvectors {
     /// The table's size (0: no table).
     const ENTRIES: usize;
     /// The table bin of the normalised pair (c - a, 2b).
     fn bin<F: Num>(d: F, b2: F) -> Option<usize>;
     /// The table's constants as Q62 integers and as raw words @M.
     fn constants<F: RawWord>() -> Value;
+    /// The split constants (sin 2g_k, cos 2g_k) @M, k < T - 1 (none for exact eigenvectors).
+    fn splits<F: Num>() -> Vec<(F, F)>;
 }
 
 impl<const T: usize> Recorded for Table<T> {
@@ -143,6 +160,11 @@ impl<const T: usize> Recorded for Table<T> {
                     "split_cos": raw(&c.split_cos[..splits])},
         })
     }
+
+    fn splits<F: Num>() -> Vec<(F, F)> {
+        let c = F::table::<T>();
+        c.split_sin.iter().zip(&c.split_cos).take(T - 1).map(|(s, c)| (*s, *c)).collect()
+    }
 }
 
 impl Recorded for Exact {
@@ -155,21 +177,48 @@ impl Recorded for Exact {
     fn constants<F: RawWord>() -> Value {
         Value::Null
     }
+
+    fn splits<F: Num>() -> Vec<(F, F)> {
+        Vec::new()
+    }
 }
 
-fn export_with<F: RawWord, E: Effects, V: Recorded>(frags: &[FragmentF64]) -> Result<Export, VectorsError> {
+/// The vectors of `frags`, then (`--boundary`) the directed stage points and the boundary
+/// fragments `points`, each counted under its rule and side.
+fn export_with<F: RawWord, E: Effects, V: Recorded>(
+    frags: &[FragmentF64],
+    points: Option<&[FragmentPoint]>,
+) -> Result<Export, VectorsError> {
     let mut export = Export::new(V::ENTRIES);
-    for (i, f) in frags.iter().enumerate() {
+    let labelled = points.unwrap_or_default().iter().map(|p| (&p.fragment, Some(p)));
+    for (i, (f, point)) in frags.iter().map(|f| (f, None)).chain(labelled).enumerate() {
         let (frag, conversion) = convert::fragment::<F>(f);
         if conversion.contains(Flags::SATURATED) {
             export.unrepresentable.push(format!("fragment {i}: an input saturates in {}", F::NAME));
             continue;
         }
-        fragment_vectors::<F, E, V>(&frag, &mut export).map_err(|e| match e {
+        let flags = fragment_vectors::<F, E, V>(&frag, &mut export).map_err(|e| match e {
             VectorsError::Internal(why) => VectorsError::Internal(format!("fragment {i}: {why}")),
             other => other,
         })?;
+        if let Some(p) = point {
+            if p.side == Side::On && !flags.contains(Flags::FACE_TIE) {
+                return Err(VectorsError::Internal(format!(
+                    "boundary fragment {} ({}) missed its tie",
+                    p.rule,
+                    p.side.name()
+                )));
+            }
+            export.count_boundary(UNIT, &p.rule, p.side);
+        }
         export.fragments += 1;
+    }
+    if points.is_some() {
+        for p in boundary::points::<F, E, V>()? {
+            let (name, v, bin) = stage_vector::<F, V>(&p.stage);
+            export.add(name, &v, bin)?;
+            export.count_boundary(name, &p.rule, p.side);
+        }
     }
     Ok(export)
 }
@@ -263,11 +312,11 @@ fn stage_vector<F: RawWord, V: Recorded>(stage: &Stage<F>) -> (&'static str, Vec
     (stage.name(), v, bin)
 }
 
-/// Every stage vector of one fragment, and its unit vector.
+/// Every stage vector of one fragment, and its unit vector; the footprint's flags.
 fn fragment_vectors<F: RawWord, E: Effects, V: Recorded>(
     f: &pipeline::Fragment<F>,
     ex: &mut Export,
-) -> Result<(), VectorsError> {
+) -> Result<Flags, VectorsError> {
     let mut rec = Recorder::<V> { export: ex, mode: std::marker::PhantomData, bin: None, error: None };
     let fp = pipeline::trace::<F, E, V, _>(f, &mut rec);
     let (bin, error) = (rec.bin, rec.error);
@@ -293,5 +342,6 @@ fn fragment_vectors<F: RawWord, E: Effects, V: Recorded>(
     u.count("probes_log2", false, 5, fp.probes_log2).word("lod", false, fp.lod, p);
     u.words("step", false, &fp.step, p).flags(fp.flags);
     let degenerate = fp.flags.contains(Flags::DEGENERATE);
-    ex.add(UNIT, &u, if degenerate { None } else { bin })
+    ex.add(UNIT, &u, if degenerate { None } else { bin })?;
+    Ok(fp.flags)
 }

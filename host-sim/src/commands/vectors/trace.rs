@@ -18,7 +18,7 @@ pub fn trace_fragment(
     table: TableMode,
 ) -> Result<Value, VectorsError> {
     let frags = [completed(*f, effects)];
-    let Exported { export: ex, points: [m, _, p], .. } = export_format(&frags, effects, table, format)?;
+    let Exported { export: ex, points: [m, _, p], .. } = export_format(&frags, None, effects, table, format)?;
     if let Some(e) = ex.unrepresentable.first() {
         return Err(VectorsError::Unrepresentable(e.clone()));
     }

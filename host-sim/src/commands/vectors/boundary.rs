@@ -1,0 +1,399 @@
+//! Directed boundary vectors (`footprint vectors --boundary`): inputs exactly on each
+//! decision rule's boundary and one unit of the format either side, where random fragments
+//! land only by chance. The stages whose boundaries no fragment's rounded values reach
+//! exactly (eigen's table splits and isotropic test, face ties, assembly's power-of-two N
+//! rule, anisotropy and lod clamps and step saturation, the frame fallback's threshold) are
+//! run alone ([`alone`]) from constructed inputs; the face ties are also whole fragments.
+//! Every point checks that the core puts it where it is meant to lie (the rule's output
+//! changes between the two sides): a construction that misses its boundary is an error,
+//! not a silent vector.
+
+use super::fields::RawWord;
+use super::record::Recorded;
+use super::VectorsError;
+use crate::numeric::fragment::FragmentF64;
+use footprint_core::mixed::pipeline::{alone, Stage};
+use footprint_core::mixed::wide::{self, m_frac};
+use footprint_core::mixed::{Block, Num, Real};
+use footprint_core::{Effects, Flags};
+use glam::DVec3;
+
+/// Where a point lies against its rule's threshold: one unit below it, exactly on it, one
+/// unit above it (in the quantity the rule compares).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Side {
+    Below,
+    On,
+    Above,
+}
+
+impl Side {
+    /// The three, in order.
+    pub(super) const ALL: [Side; 3] = [Side::Below, Side::On, Side::Above];
+
+    /// The manifest's name.
+    pub(super) const fn name(self) -> &'static str {
+        match self {
+            Side::Below => "below",
+            Side::On => "on",
+            Side::Above => "above",
+        }
+    }
+
+    /// The other side (a ratio's side when its divisor moves).
+    const fn opposite(self) -> Side {
+        match self {
+            Side::Below => Side::Above,
+            Side::On => Side::On,
+            Side::Above => Side::Below,
+        }
+    }
+
+    /// -1, 0, +1.
+    const fn units(self) -> i128 {
+        match self {
+            Side::Below => -1,
+            Side::On => 0,
+            Side::Above => 1,
+        }
+    }
+}
+
+/// The sides some rules lack: no input makes the frame fallback's two sides equal, nor the
+/// lod clamp's first clamped axis and the one below (their points are the adjacent inputs
+/// that straddle the threshold); below N = 2^0 the minor axis would exceed the major.
+pub(super) const ABSENT: &[(&str, Side)] =
+    &[("frame fallback", Side::On), ("assembly lod clamp first", Side::On), ("assembly N 2^0", Side::Below)];
+
+/// One directed stage vector: its rule (`eigen split 3`, `face tie x=y`, ...), its side and
+/// the stage as the core computes it.
+pub(super) struct Point<F: Num> {
+    pub(super) rule: String,
+    pub(super) side: Side,
+    pub(super) stage: Stage<F>,
+}
+
+/// A whole fragment on a boundary, with its rule and side (one unit of v's mantissa: the
+/// reflection's rounding carries it to the ray, so only the tie itself is exact there).
+pub(super) struct FragmentPoint {
+    pub(super) rule: String,
+    pub(super) side: Side,
+    pub(super) fragment: FragmentF64,
+}
+
+fn word<F: RawWord>(raw: i128) -> Result<F, VectorsError> {
+    F::from_raw(raw).ok_or_else(|| VectorsError::Internal(format!("boundary word {raw} does not fit {}", F::NAME)))
+}
+
+fn miss(rule: &str, side: Side, why: &str) -> VectorsError {
+    VectorsError::Internal(format!("boundary point {rule} ({}) missed: {why}", side.name()))
+}
+
+/// Every directed stage point of the effect set `E` and table `V` in format `F`.
+pub(super) fn points<F: RawWord, E: Effects, V: Recorded>() -> Result<Vec<Point<F>>, VectorsError> {
+    let mut out = Vec::new();
+    eigen_points::<F, E, V>(&mut out)?;
+    face_points::<F>(&mut out)?;
+    assembly_points::<F>(&mut out)?;
+    if E::BUMP {
+        frame_points::<F>(&mut out)?;
+    }
+    Ok(out)
+}
+
+/// Table splits: the pair (d, b2) = (c - a, 2b)/2 normalised lies on split k when
+/// `|b2| cos 2g_k = |d| sin 2g_k` exactly; with (D, B) = (cos, sin)/gcd scaled to just under
+/// one, F's rows u = (B, 1 - D) and v = (D + 1, B) give K's pair exactly (2D, 2B) (c - a =
+/// (D + 1)^2 - (1 - D)^2 = 4D, b = 2B), normalised exactly to (D, B). Below and above move
+/// |b2| by one unit; each in the four sign quadrants. The isotropic test: F = x I (pair 0)
+/// and one unit of c either side.
+fn eigen_points<F: RawWord, E: Effects, V: Recorded>(out: &mut Vec<Point<F>>) -> Result<(), VectorsError> {
+    let m = m_frac::<F>();
+    let top = (1i128 << m) - 2;
+    let run = |u: [i128; 2], v: [i128; 2]| -> Result<Stage<F>, VectorsError> {
+        let z = F::ZERO;
+        let f = Block::new([word(u[0])?, word(u[1])?, z, z, word(v[0])?, word(v[1])?, z, z], 0);
+        Ok(alone::eigen::<F, E, V>(&f))
+    };
+    let entry = |stage: &Stage<F>| match stage {
+        Stage::Eigen { eigen, .. } => V::bin(eigen.pair.m[0], eigen.pair.m[1]),
+        _ => None,
+    };
+    for (k, (sin, cos)) in V::splits::<F>().into_iter().enumerate() {
+        let (s, c) = (sin.raw(), cos.raw());
+        let g = gcd(s, c);
+        let (b0, d0) = (s / g, c / g);
+        let t = top / b0.max(d0);
+        let (d, b) = (d0 * t, b0 * t);
+        let rule = format!("eigen split {k}");
+        for side in Side::ALL {
+            for (sd, sb) in [(1, 1), (1, -1), (-1, 1), (-1, -1)] {
+                let (dd, bb) = (sd * d, sb * (b + side.units()));
+                let stage = run([bb, 1 - dd], [dd + 1, bb])?;
+                // On and below fail split k (the count stays k), above passes it.
+                let want = if side == Side::Above { k + 1 } else { k };
+                if entry(&stage) != Some(want) {
+                    return Err(miss(&rule, side, &format!("table entry {:?}, not {want}", entry(&stage))));
+                }
+                out.push(Point { rule: rule.clone(), side, stage });
+            }
+        }
+    }
+    let x = 3i128 << (m - 2);
+    for side in Side::ALL {
+        let stage = run([x, 0], [0, x + side.units()])?;
+        let isotropic = matches!(stage, Stage::Eigen { flags, .. } if flags.contains(Flags::ISOTROPIC));
+        if isotropic != (side == Side::On) {
+            return Err(miss("eigen isotropic", side, "isotropic flag"));
+        }
+        out.push(Point { rule: "eigen isotropic".into(), side, stage });
+    }
+    Ok(())
+}
+
+/// The three axis pairs a face tie can join and the corner, as (rule, the components equal
+/// to the largest).
+const TIES: [(&str, [bool; 3]); 4] = [
+    ("face tie x=y", [true, true, false]),
+    ("face tie y=z", [false, true, true]),
+    ("face tie x=z", [true, false, true]),
+    ("face corner x=y=z", [true, true, true]),
+];
+
+/// Whether a tie point's ray has a tie: on the tie, and below the corner (z one unit
+/// smaller leaves x = y).
+pub(super) fn tied(tied: [bool; 3], side: Side) -> bool {
+    side == Side::On || (side == Side::Below && tied == [true; 3])
+}
+
+/// The mantissas of a ray on a tie: the tied components 3/4, the other 3/8, the last tied
+/// one moved by the side's unit; signs from the bits of `signs`.
+fn tie_ray(m: i32, tied: [bool; 3], side: Side, signs: u32) -> [i128; 3] {
+    let (big, small) = (3i128 << (m - 2), 3i128 << (m - 3));
+    let last = tied.iter().rposition(|t| *t).unwrap_or(2);
+    let mut r = [0; 3];
+    for (i, c) in r.iter_mut().enumerate() {
+        let base = if tied[i] { big } else { small };
+        let moved = if i == last { base + side.units() } else { base };
+        *c = if signs & (1 << i) != 0 { -moved } else { moved };
+    }
+    r
+}
+
+/// Face ties: every tie and the corner, one unit either side, in all eight sign octants;
+/// `face_tie` is raised where [`tied`] says.
+fn face_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsError> {
+    let m = m_frac::<F>();
+    for (rule, tied) in TIES {
+        for side in Side::ALL {
+            for signs in 0..8 {
+                let r = tie_ray(m, tied, side, signs);
+                let ray = Block::new([word(r[0])?, word(r[1])?, word(r[2])?], 0);
+                let stage = alone::face(&ray);
+                let tie = matches!(stage, Stage::Face { flags, .. } if flags.contains(Flags::FACE_TIE));
+                if tie != self::tied(tied, side) {
+                    return Err(miss(rule, side, "face_tie flag"));
+                }
+                out.push(Point { rule: rule.into(), side, stage });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The face ties as whole fragments: n along z reflects v = (x, y, -z) to a ray along
+/// (x, y, z), [`tie_ray`]'s (exactly on the tie); small dyadic derivatives.
+pub(super) fn face_fragments(m: i32) -> Vec<FragmentPoint> {
+    let mut out = Vec::new();
+    let scale = 2f64.powi(-m);
+    for (rule, tie) in TIES {
+        for side in Side::ALL {
+            for signs in 0..8 {
+                let r = tie_ray(m, tie, side, signs).map(|c| c as f64 * scale);
+                let mut fragment = FragmentF64::new(DVec3::new(r[0], r[1], -r[2]), DVec3::Z);
+                fragment.dv_dx = DVec3::new(1.0, 0.5, 0.0) / 64.0;
+                fragment.dv_dy = DVec3::new(-0.25, 1.0, 0.0) / 64.0;
+                out.push(FragmentPoint { rule: rule.into(), side, fragment });
+            }
+        }
+    }
+    out
+}
+
+/// A normalised real (mantissa in [2^(M-1), 2^M), `value = m 2^(e - M)`) one unit of its
+/// mantissa from `(r, e)`: the next one down or up, crossing a power of two.
+fn step(m: i32, (r, e): (i128, i32), side: Side) -> (i128, i32) {
+    let (half, one) = (1i128 << (m - 1), 1i128 << m);
+    match side {
+        Side::On => (r, e),
+        Side::Below if r == half => (one - 1, e - 1),
+        Side::Below => (r - 1, e),
+        Side::Above if r + 1 == one => (half, e + 1),
+        Side::Above => (r + 1, e),
+    }
+}
+
+/// The eigenvalue whose floor root ([`wide::sqrt`]) is exactly the normalised real (r, e):
+/// of the two exponent parities and the mantissas near `r^2`, the one that gives it.
+fn square_of<F: RawWord>(m: i32, (r, e): (i128, i32)) -> Result<Real<F>, VectorsError> {
+    for odd in [0, 1] {
+        // sqrt takes m 2^(M + odd) at point 2M; the odd parity halves a root in [1, sqrt 2).
+        let root = if odd == 1 { 2 * r } else { r };
+        let guess = (root * root) >> (m + odd);
+        for mantissa in guess - 2..=guess + 3 {
+            if mantissa < 1i128 << (m - 1) || mantissa >= 1i128 << m {
+                continue;
+            }
+            let sq = Block::new([word::<F>(mantissa)?], 2 * e - odd);
+            let got = wide::sqrt(&sq);
+            if got.v().raw() == r && got.exponent() == e {
+                return Ok(sq);
+            }
+        }
+    }
+    Err(VectorsError::Internal(format!("no eigenvalue has the root ({r}, {e}) in {}", F::NAME)))
+}
+
+/// Assembly's rules (step 10), each from eigenvalues whose roots are exact: the N rule at
+/// every power of two `L1 / L2 = 2^k` (k = 0..=16, max anisotropy 16; the minor axis one
+/// unit smaller puts the ratio above), the anisotropy clamp `k > max_aniso` at every
+/// max_aniso, the lod's zero floor at one texel, the lod clamp at `2^fs`, the step's
+/// saturation at 32.
+fn assembly_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsError> {
+    let m = m_frac::<F>();
+    let (fs, up) = (10u32, [F::ZERO, F::int(1, m)]);
+    let (three_quarters, half) = (3i128 << (m - 2), 1i128 << (m - 1));
+    let run = |l1: (i128, i32), l2: (i128, i32), major: [F; 2], aniso: u32| -> Result<Stage<F>, VectorsError> {
+        Ok(alone::assembly(&square_of::<F>(m, l1)?, &square_of::<F>(m, l2)?, &major, fs, aniso))
+    };
+    let out_of = |stage: &Stage<F>| match stage {
+        Stage::Assembly { out, flags, .. } => (out.probes_log2, out.lod, *flags),
+        _ => (0, F::ZERO, Flags::NONE),
+    };
+    // L = axis 2^(fs - 1): an axis 3/4 2^-7 is 3 texels.
+    let minor = (three_quarters, -7);
+    let mut push = |rule: String, side: Side, stage: Stage<F>| out.push(Point { rule, side, stage });
+    for k in 0..=16u32 {
+        let rule = format!("assembly N 2^{k}");
+        // Below 2^0 the minor axis would exceed the major (eq. 20 keeps lambda2 <= lambda1).
+        for side in Side::ALL.into_iter().filter(|s| k > 0 || *s != Side::Below) {
+            // The ratio rises as the minor axis falls.
+            let l2 = step(m, minor, side.opposite());
+            let stage = run((three_quarters, -7 + k as i32), l2, up, 16)?;
+            let want = if side == Side::Above { k + 1 } else { k };
+            if out_of(&stage).0 != want.min(16) {
+                return Err(miss(&rule, side, &format!("log2 N {}, not {want}", out_of(&stage).0)));
+            }
+            push(rule.clone(), side, stage);
+        }
+    }
+    for aniso in 0..=15u32 {
+        let rule = format!("assembly aniso clamp {aniso}");
+        for side in Side::ALL {
+            let l2 = step(m, minor, side.opposite());
+            let stage = run((three_quarters, -7 + aniso as i32), l2, up, aniso)?;
+            if out_of(&stage).2.contains(Flags::ANISO_CLAMPED) != (side == Side::Above) {
+                return Err(miss(&rule, side, "aniso_clamped flag"));
+            }
+            push(rule.clone(), side, stage);
+        }
+    }
+    // One texel: an axis 1/2 2^(2 - fs); lod 0 at and below it, above it log2 of it (which
+    // may round to 0: then the rule is not visible there, and the side is still a vector).
+    let texel = (half, 2 - fs as i32);
+    for side in Side::ALL {
+        let l = step(m, texel, side);
+        let stage = run(l, l, up, 0)?;
+        if side != Side::Above && out_of(&stage).1 != F::ZERO {
+            return Err(miss("assembly lod zero", side, "lod not 0"));
+        }
+        push("assembly lod zero".into(), side, stage);
+    }
+    // The lod clamp at 2^fs texels: lod fs at and below (not clamped), clamped above once the
+    // lod's log2 exceeds fs: the first axis above 2^fs whose lod does, found by bisection.
+    let top = (half, 2);
+    let clamped = |r: i128| -> Result<bool, VectorsError> {
+        Ok(out_of(&run((r, 2), (r, 2), up, 0)?).2.contains(Flags::LOD_CLAMPED))
+    };
+    let (mut lo, mut hi) = (half, (1i128 << m) - 1);
+    if clamped(lo)? || !clamped(hi)? {
+        return Err(miss("assembly lod clamp", Side::On, "no clamp between 2^fs and 2^(fs+1)"));
+    }
+    while hi - lo > 1 {
+        let mid = (lo + hi) / 2;
+        if clamped(mid)? {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    // At 2^fs the lod is fs (not clamped), as one unit below; one unit above its log2 may
+    // still round to fs. The first clamped axis and the one below it straddle the test.
+    for side in Side::ALL {
+        let stage = run(step(m, top, side), step(m, top, side), up, 0)?;
+        if side != Side::Above && out_of(&stage).2.contains(Flags::LOD_CLAMPED) {
+            return Err(miss("assembly lod clamp at 2^fs", side, "lod_clamped flag"));
+        }
+        push("assembly lod clamp at 2^fs".into(), side, stage);
+    }
+    for (side, r) in [(Side::Below, lo), (Side::Above, hi)] {
+        push("assembly lod clamp first".into(), side, run((r, 2), (r, 2), up, 0)?);
+    }
+    // The step (lambda1 / N) r1 saturates at 32 (N = 1: equal axes), in each axis direction.
+    let one = F::int(1, m);
+    let minus_one = F::narrow(F::neg(F::widen(one)));
+    for major in [up, [F::ZERO, minus_one], [one, F::ZERO], [minus_one, F::ZERO]] {
+        for side in Side::ALL {
+            let l = step(m, (half, 6), side);
+            let stage = run(l, l, major, 0)?;
+            // At 32 and above the step saturates (the +32 of a positive step does not fit).
+            let saturated = out_of(&stage).2.contains(Flags::SATURATED);
+            if side == Side::Below && saturated {
+                return Err(miss("assembly step saturation", side, "saturated below 32"));
+            }
+            push("assembly step saturation".into(), side, stage);
+        }
+    }
+    Ok(())
+}
+
+/// The frame fallback's threshold `|h x n|^2 <= 2^-20 |h|^2 |n|^2` (method.md 2b): h = n
+/// tilted by t units across it, for n along an axis and n oblique; the adjacent tilts where
+/// the fallback stops, found by bisection (no input makes the two sides equal: for n along
+/// an axis that would need 2^20 - 1 to be a sum of two squares times a square).
+fn frame_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsError> {
+    let m = m_frac::<F>();
+    let q = 1i128 << (m - 3);
+    for (n, across) in [([6 * q, 0, 0], [0, 1, 0]), ([6 * q, 4 * q, 2 * q], [0, 1, -2])] {
+        let at = |t: i128| -> Result<(Stage<F>, bool), VectorsError> {
+            let nw = [word::<F>(n[0])?, word(n[1])?, word(n[2])?];
+            let hw = [word::<F>(n[0] + t * across[0])?, word(n[1] + t * across[1])?, word(n[2] + t * across[2])?];
+            let stage = alone::frame(&nw, &hw);
+            let fallback = matches!(stage, Stage::Frame { flags, .. } if flags.contains(Flags::FRAME_FALLBACK));
+            Ok((stage, fallback))
+        };
+        let (mut lo, mut hi) = (0i128, q);
+        if !at(lo)?.1 || at(hi)?.1 {
+            return Err(miss("frame fallback", Side::On, "no threshold between parallel and q"));
+        }
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            if at(mid)?.1 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        out.push(Point { rule: "frame fallback".into(), side: Side::Below, stage: at(lo)?.0 });
+        out.push(Point { rule: "frame fallback".into(), side: Side::Above, stage: at(hi)?.0 });
+    }
+    Ok(())
+}
+
+fn gcd(a: i128, b: i128) -> i128 {
+    let (mut a, mut b) = (a.abs(), b.abs());
+    while b != 0 {
+        (a, b) = (b, a % b);
+    }
+    a.max(1)
+}
