@@ -997,6 +997,11 @@ pub mod alone {
         Stage::Frame { n: *n, h: *h, frame, flags }
     }
 
+    /// [`rotate`] of a ray.
+    pub fn rotate<F: Num>(a: &[[F; 3]; 3], x: &Block<F, 3>) -> Stage<F> {
+        Stage::Rotate { a: *a, x: *x, y: super::rotate(a, x) }
+    }
+
     /// Step 5, [`select_face`] of a ray.
     pub fn face<F: Num>(ray: &Block<F, 3>) -> Stage<F> {
         let mut flags = Flags::NONE;

@@ -62,8 +62,32 @@ impl Side {
 /// The sides some rules lack: no input makes the frame fallback's two sides equal, nor the
 /// lod clamp's first clamped axis and the one below (their points are the adjacent inputs
 /// that straddle the threshold); below N = 2^0 the minor axis would exceed the major.
-pub(super) const ABSENT: &[(&str, Side)] =
-    &[("frame fallback", Side::On), ("assembly lod clamp first", Side::On), ("assembly N 2^0", Side::Below)];
+pub(super) const ABSENT: &[(&str, Side)] = &[
+    ("frame fallback", Side::On),
+    ("assembly lod clamp first", Side::On),
+    ("assembly N 2^0", Side::Below),
+    ("assembly N 2^0, minor under one texel", Side::Below),
+    (PAIR_OF_MINUS_ONE, Side::Below),
+    (PAIR_OF_MINUS_ONE, Side::Above),
+    (H_ZERO, Side::Below),
+    (H_ZERO, Side::Above),
+    (ROTATED_MINUS_ONE, Side::Below),
+    (ROTATED_MINUS_ONE, Side::Above),
+];
+
+/// A single point: the frame of h = 0 (falls back).
+const H_ZERO: &str = "frame h zero";
+
+/// K's exponent `2 e_F` at the top and bottom of i32 (saturating there).
+const EXPONENT_HIGH: &str = "eigen exponent saturation high";
+const EXPONENT_LOW: &str = "eigen exponent saturation low";
+
+/// A single point: a rotated ray of (-1, 0, 0) product units.
+const ROTATED_MINUS_ONE: &str = "rotate to (-1, 0, 0)";
+
+/// A single point: K one unit of c - a from isotropic, the pair's block all 0 or -1
+/// (normalise's one case without a leading bit).
+const PAIR_OF_MINUS_ONE: &str = "eigen pair (-1, 0)";
 
 /// One directed stage vector: its rule (`eigen split 3`, `face tie x=y`, ...), its side and
 /// the stage as the core computes it.
@@ -98,7 +122,43 @@ pub(super) fn points<F: RawWord, E: Effects, V: Recorded>() -> Result<Vec<Point<
     if E::BUMP {
         frame_points::<F>(&mut out)?;
     }
+    if E::ROTATION {
+        rotate_points::<F>(&mut out)?;
+    }
     Ok(out)
+}
+
+/// A rotated ray one unit from zero: with x = (x0, x1, 0), x0 and x1 coprime, Bezout's
+/// (a00, a01) give `a00 x0 + a01 x1 = -1` exactly, so y = A x is (-1, 0, 0) in raw units of
+/// the product, the block whose values are all 0 or -1 (normalise's one case without a
+/// leading bit, normalised to a mantissa of -1).
+fn rotate_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsError> {
+    let m = m_frac::<F>();
+    let x0 = 3i128 << (m - 2);
+    let x1 = x0 - 1;
+    let (g, p, q) = bezout(x0, x1);
+    if g != 1 {
+        return Err(miss(ROTATED_MINUS_ONE, Side::On, "x0 and x1 not coprime"));
+    }
+    let z = F::ZERO;
+    let a = [[word::<F>(-p)?, word(-q)?, z], [z; 3], [z; 3]];
+    let x = Block::new([word::<F>(x0)?, word(x1)?, z], 0);
+    let stage = alone::rotate(&a, &x);
+    if !matches!(stage, Stage::Rotate { y, .. } if y.m[0] < F::ZERO && y.m[1] == F::ZERO) {
+        return Err(miss(ROTATED_MINUS_ONE, Side::On, "y not (-1, 0, 0)"));
+    }
+    out.push(Point { rule: ROTATED_MINUS_ONE.into(), side: Side::On, stage });
+    Ok(())
+}
+
+/// `(g, p, q)` with `p a + q b = g = gcd(a, b)`, for `a, b > 0`.
+fn bezout(a: i128, b: i128) -> (i128, i128, i128) {
+    if b == 0 {
+        (a, 1, 0)
+    } else {
+        let (g, p, q) = bezout(b, a % b);
+        (g, q, p - (a / b) * q)
+    }
 }
 
 /// Table splits: the pair (d, b2) = (c - a, 2b)/2 normalised lies on split k when
@@ -137,6 +197,28 @@ fn eigen_points<F: RawWord, E: Effects, V: Recorded>(out: &mut Vec<Point<F>>) ->
                 }
                 out.push(Point { rule: rule.clone(), side, stage });
             }
+        }
+    }
+    // With four columns K can be one unit from isotropic: u = (1 + s^2, 0, 0, 0) and v =
+    // (0, s, s, s^2) give c - a = -1 (2s^2 + s^4 = (1 + s^2)^2 - 1), b = 0, so the pair
+    // (floor(-1/2), 0) = (-1, 0) is the one block whose values are all 0 or -1.
+    if E::BUMP {
+        let s = isqrt(3i128 << (m - 2));
+        let z = F::ZERO;
+        let f = Block::new([word(1 + s * s)?, z, z, z, z, word(s)?, word(s)?, word(s * s)?], 0);
+        let stage = alone::eigen::<F, E, V>(&f);
+        if !matches!(stage, Stage::Eigen { eigen, .. } if eigen.pair.m[1] == F::ZERO && eigen.pair.m[0] < F::ZERO) {
+            return Err(miss(PAIR_OF_MINUS_ONE, Side::On, "pair not (-1, 0)"));
+        }
+        out.push(Point { rule: PAIR_OF_MINUS_ONE.into(), side: Side::On, stage });
+    }
+    // K's exponent 2 e_F saturates (i32) from e_F = 2^30 up and below -2^30: F = x I there.
+    for (rule, on) in [(EXPONENT_HIGH, 1i64 << 30), (EXPONENT_LOW, -(1i64 << 30) - 1)] {
+        for side in Side::ALL {
+            let x = F::int(3, m - 2);
+            let e = i32::try_from(on + side.units() as i64).unwrap_or(i32::MAX);
+            let f = Block::new([x, F::ZERO, F::ZERO, F::ZERO, F::ZERO, x, F::ZERO, F::ZERO], e);
+            out.push(Point { rule: rule.into(), side, stage: alone::eigen::<F, E, V>(&f) });
         }
     }
     let x = 3i128 << (m - 2);
@@ -287,6 +369,20 @@ fn assembly_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsErr
             push(rule.clone(), side, stage);
         }
     }
+    // The same with the minor axis under one texel (3/4 texel: clamped to one) and the major
+    // one a power of two 2^k texels exactly (an axis 1/2 2^(k + 2 - fs)) or one unit off.
+    for k in 0..=16u32 {
+        let rule = format!("assembly N 2^{k}, minor under one texel");
+        for side in Side::ALL.into_iter().filter(|s| k > 0 || *s != Side::Below) {
+            let l1 = step(m, (half, k as i32 + 2 - fs as i32), side);
+            let stage = run(l1, (three_quarters, 1 - fs as i32), up, 16)?;
+            let want = if side == Side::Above { k + 1 } else { k };
+            if out_of(&stage).0 != want.min(16) {
+                return Err(miss(&rule, side, &format!("log2 N {}, not {want}", out_of(&stage).0)));
+            }
+            push(rule.clone(), side, stage);
+        }
+    }
     for aniso in 0..=15u32 {
         let rule = format!("assembly aniso clamp {aniso}");
         for side in Side::ALL {
@@ -387,7 +483,21 @@ fn frame_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsError>
         out.push(Point { rule: "frame fallback".into(), side: Side::Below, stage: at(lo)?.0 });
         out.push(Point { rule: "frame fallback".into(), side: Side::Above, stage: at(hi)?.0 });
     }
+    // h = 0: the cross product and the bound both zero (the compare's equal case).
+    let n = [F::int(3, m - 2), F::ZERO, F::ZERO];
+    out.push(Point { rule: H_ZERO.into(), side: Side::On, stage: alone::frame(&n, &[F::ZERO; 3]) });
     Ok(())
+}
+
+fn isqrt(n: i128) -> i128 {
+    let mut r = (n as f64).sqrt() as i128;
+    while r * r > n {
+        r -= 1;
+    }
+    while (r + 1) * (r + 1) <= n {
+        r += 1;
+    }
+    r
 }
 
 fn gcd(a: i128, b: i128) -> i128 {
