@@ -2,7 +2,7 @@
 //! can fail: the footprint method beats point sampling, the paraboloid's lod stays 0, a flat
 //! plane runs no curvature stage, the rotated cube runs the rotation stage.
 
-use footprint_sim::experiment::render::{Filter, Method};
+use footprint_sim::experiment::render::Method;
 use footprint_sim::experiment::study::{self, Options, SceneRun};
 use footprint_sim::scene::world;
 use footprint_sim::scene::world::World;
@@ -17,7 +17,8 @@ fn runs() -> &'static Vec<(World, SceneRun)> {
         worlds
             .into_iter()
             .map(|w| {
-                let run = study::run(&w, &Options::quick(), &|_| {});
+                // One timed frame per method: speed is the demo's to measure, not the tests'.
+                let run = study::run(&w, &Options { frames: 1, ..Options::quick() }, &|_| {});
                 (w, run)
             })
             .collect()
@@ -29,8 +30,7 @@ fn scene(name: &str) -> &'static (World, SceneRun) {
 }
 
 fn psnr(run: &SceneRun, m: Method) -> f64 {
-    let i = usize::from(run.best.1 == Filter::Tent);
-    run.result(m).unwrap_or_else(|| panic!("{m:?} did not run")).quality[i].psnr
+    run.result(m).unwrap_or_else(|| panic!("{m:?} did not run")).quality.psnr
 }
 
 #[test]
@@ -94,13 +94,54 @@ fn gpu_filters_and_supersampling_converges() {
         if name != "paraboloid" {
             assert!(psnr(run, Method::Gpu) > psnr(run, Method::Point), "{name}: GPU does not beat point");
         }
-        let l = &run.ladder;
+        let l: Vec<(u32, f64)> = run.ladder.iter().map(|s| (s.spp, s.psnr)).collect();
         if name == "paraboloid" {
             // Every reflected ray is parallel to the axis: one colour, every rate exact.
-            assert!(l.iter().all(|(_, p, _)| p.is_infinite()), "{l:?}");
+            assert!(l.iter().all(|(_, p)| p.is_infinite()), "{l:?}");
             continue;
         }
         assert!(l.windows(2).all(|p| p[1].1 > p[0].1 - 0.5), "{name}: ladder {l:?}");
         assert!(l.last().unwrap().1 > l[0].1 + 3.0, "{name}: ladder {l:?}");
+    }
+}
+
+/// The elliptical rule (decision 51) beats the paper's rule on the core's footprint and the
+/// GPU peer on every scene that aliases (the quick size; the full demo's table is README's).
+#[test]
+fn elliptical_rule_beats_the_paper_rule_and_the_gpu_peer() {
+    use footprint_sim::numeric::formats::{Format, TableMode};
+    for name in ["cylinder", "sphere", "torus-mesh", "rotated-cube", "scratched-sphere", "water", "flat-mirror"] {
+        let (_, run) = scene(name);
+        let ellipse = psnr(run, Method::Elliptical(Format::Fx32, TableMode::Table10));
+        let (paper, gpu) = (psnr(run, Method::Reference), psnr(run, Method::Gpu));
+        assert!(ellipse > paper && ellipse > gpu, "{name}: ellipse {ellipse:.2}, paper {paper:.2}, GPU {gpu:.2} dB");
+    }
+}
+
+/// Texel fetches as counted: point sampling reads 4 per pixel on the object, the ladder 4
+/// per ray, and every footprint pixel reads 4 or 8 per probe.
+#[test]
+fn texel_fetches_follow_the_lookups() {
+    for (w, run) in runs() {
+        let name = &w.scene.name;
+        let point = run.result(Method::Point).expect("point");
+        assert!(point.fetches.max == 4 && point.fetches.mean == 4.0, "{name}: point {:?}", point.fetches);
+        for step in &run.ladder {
+            assert!(
+                step.fetches.max <= 4 * step.spp && step.fetches.mean > 3.9 * f64::from(step.spp),
+                "{name}: {step:?}"
+            );
+        }
+        for r in &run.methods {
+            let Some(maps) = &r.frame.maps else { continue };
+            for (i, f) in r.frame.fetches.iter().enumerate() {
+                let probes = maps.probes[i] as u32;
+                assert!(
+                    *f == 4 * probes || *f == 8 * probes,
+                    "{name} {}: {f} fetches, {probes} probes",
+                    r.method.name()
+                );
+            }
+        }
     }
 }

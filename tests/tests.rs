@@ -6,6 +6,7 @@ mod derivatives;
 mod flags;
 mod hard_cases;
 mod invariants;
+mod probe_rules;
 mod reduced;
 mod reference_agreement;
 mod scenes;

@@ -87,8 +87,9 @@ enum Command {
     Render {
         /// The scene file (TOML).
         scene: PathBuf,
-        /// Methods besides the ground truth, comma-separated: point, gpu, reference, core.
-        #[arg(long, value_delimiter = ',', value_parser = ["point", "gpu", "reference", "core"])]
+        /// Methods besides the ground truth, comma-separated: point, gpu, reference, ellipse
+        /// (the elliptical probe rule on the core's footprint), core.
+        #[arg(long, value_delimiter = ',', value_parser = footprint_sim::experiment::render::METHOD_NAMES)]
         method: Vec<String>,
         /// Core formats for `core`, comma-separated (default: fx32,fx16,f32; quick: fx32).
         #[arg(long, value_delimiter = ',', value_parser = Format::parse)]
@@ -99,8 +100,8 @@ enum Command {
         /// Ground-truth rays per pixel, a square (default 1024; quick 64).
         #[arg(long, value_parser = demo::square_spp)]
         spp: Option<u32>,
-        /// Also write per-pixel maps (lod, lambda1, lambda2 in texels, face, angle, probes)
-        /// of each footprint method as .npy arrays (row 0 at the top).
+        /// Also write per-pixel maps of each footprint method as .npy arrays (row 0 at the
+        /// top) with a JSON of their parameters, meanings and units.
         #[arg(long)]
         dump: bool,
         /// A small, fast run: a quarter of the resolution, 64 rays per pixel, one format.

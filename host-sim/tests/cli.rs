@@ -130,7 +130,8 @@ fn any_magnitude_and_saturation() {
 }
 
 /// `footprint render --dump` writes each footprint method's maps as .npy arrays of the
-/// frame's shape, row 0 at the top, next to its images and the report.
+/// frame's shape, row 0 at the top, next to its images and the report, and a JSON of what
+/// made them (decision 52): the GPU peer has no ellipse, so no lambda maps.
 #[test]
 fn render_dump_writes_npy_maps() {
     let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("render-dump");
@@ -145,15 +146,25 @@ fn render_dump_writes_npy_maps() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let dir = out.join("sphere");
     for method in ["schilling-f64", "gpu"] {
-        for (map, descr) in [
+        let ellipse = method != "gpu";
+        let maps = [
             ("lod", "<f4"),
             ("lambda1", "<f4"),
             ("lambda2", "<f4"),
+            ("half_line", "<f4"),
             ("face", "|u1"),
             ("angle", "<f4"),
             ("probes", "<i4"),
-        ] {
-            let bytes = std::fs::read(dir.join(format!("{method}-{map}.npy"))).unwrap();
+            ("fetches", "<i4"),
+            ("flags", "<u2"),
+        ];
+        for (map, descr) in maps {
+            let path = dir.join(format!("{method}-{map}.npy"));
+            if map.starts_with("lambda") && !ellipse {
+                assert!(!path.exists(), "{path:?}");
+                continue;
+            }
+            let bytes = std::fs::read(path).unwrap();
             assert_eq!(&bytes[..6], b"\x93NUMPY");
             let header_len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
             let header = std::str::from_utf8(&bytes[10..10 + header_len]).unwrap();
@@ -163,8 +174,24 @@ fn render_dump_writes_npy_maps() {
                     && header.replace(", )", ")").contains("'shape': (60, 80)"),
                 "{header}"
             );
-            let item = if descr == "|u1" { 1 } else { 4 };
+            let item = match descr {
+                "|u1" => 1,
+                "<u2" => 2,
+                _ => 4,
+            };
             assert_eq!(bytes.len(), 10 + header_len + 60 * 80 * item);
+        }
+        let json: Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join(format!("{method}.json"))).unwrap()).unwrap();
+        assert_eq!(json["method"], method);
+        assert!(json["face_size"].as_u64().is_some() && json["filter"].is_string(), "{json}");
+        assert_eq!(json["maps"]["lambda1"].is_object(), ellipse, "{json}");
+        assert_eq!(json["maps"]["fetches"]["unit"], "count", "{json}");
+        if ellipse {
+            let radius = json["pixel_radius"].as_f64().unwrap_or(0.0);
+            assert!(json["format"] == "f64" && (radius - 0.5f64.sqrt()).abs() < 1e-12, "{json}");
+        } else {
+            assert!(json["pixel_radius"].is_null() && json["format"].is_null(), "{json}");
         }
         assert!(dir.join(format!("{method}.png")).exists());
     }

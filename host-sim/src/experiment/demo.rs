@@ -34,7 +34,7 @@ pub fn run(
     let worlds = world::load_worlds(scenes, quick)?;
     imaging::create_dir(out)?;
     let mut sections = String::new();
-    let mut rows = Vec::new();
+    let (mut rows, mut methods) = (Vec::new(), Vec::new());
     for w in &worlds {
         let bar = ProgressBar::new_spinner().with_prefix(w.scene.name.clone());
         bar.set_style(
@@ -44,9 +44,12 @@ pub fn run(
         let run = study::run(w, opts, &|step| bar.set_message(step.to_string()));
         bar.finish_with_message("done");
         sections.push_str(&report::write_scene(w, &run, out, dump)?);
-        rows.push(report::headline_row(w, &run));
+        rows.push(report::headline_rows(w, &run));
+        if methods.is_empty() {
+            methods = report::headline_methods(&run);
+        }
     }
-    let text = report::header(command, opts.ground_truth_spp, &rows) + &sections;
+    let text = report::header(command, opts.ground_truth_spp, &methods, &rows) + &sections;
     Ok(imaging::write_atomic(&out.join("report.md"), text.as_bytes())?)
 }
 

@@ -17,24 +17,24 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use rayon::prelude::*;
 
-/// The ground truth's pixel filter.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Filter {
-    /// Uniform over the pixel square.
-    Box,
-    /// A tent of radius 1 pixel: weight (1 - |dx|)(1 - |dy|) over [-1, 1]^2.
-    Tent,
+/// The ground truth's pixel filter, the same for every scene and method (decision 50): a
+/// tent of radius 1 pixel, weight (1 - |dx|)(1 - |dy|) over [-1, 1]^2.
+pub const FILTER: &str = "tent of radius 1 pixel";
+
+/// The filter's variance per pixel axis: 2 int_0^1 x^2 (1 - x) dx = 1/6.
+pub const FILTER_VARIANCE: f64 = 1.0 / 6.0;
+
+/// Schilling's parameters derived from the filter (decision 50): the paper's N equal probes
+/// over +-lambda1 have variance lambda1^2/3 along the axis, lambda1 = rho |D r1| with K12 =
+/// rho^2 D D^T, so rho^2/3 = 1/6 gives rho = sqrt(1/2); K3 is the slopes' 1-sigma
+/// covariance, so its weight w needs w^2/3 = 1: w = sqrt(3).
+pub fn derived_params() -> Params {
+    Params { pixel_radius: (3.0 * FILTER_VARIANCE).sqrt(), k3_scale: 3f64.sqrt() }
 }
 
-impl Filter {
-    /// Name in reports.
-    pub fn name(self) -> &'static str {
-        match self {
-            Filter::Box => "box",
-            Filter::Tent => "tent",
-        }
-    }
-}
+/// The method names of `--method`, one per kind (`core` and `ellipse` in each format and
+/// table asked for).
+pub const METHOD_NAMES: [&str; 5] = ["point", "gpu", "reference", "ellipse", "core"];
 
 /// A way to colour a pixel.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -48,8 +48,10 @@ pub enum Method {
     Reference,
     /// Schilling's method with the core.
     Core(Format, TableMode),
-    /// Stratified supersampling with `spp` (a square) sub-pixel rays.
-    Supersample(u32, Filter),
+    /// The elliptical probe rule (decision 51) on the core's footprint.
+    Elliptical(Format, TableMode),
+    /// Stratified supersampling with `spp` (a square) sub-pixel rays, the tent filter.
+    Supersample(u32),
 }
 
 impl Method {
@@ -60,27 +62,34 @@ impl Method {
             Method::Gpu => "gpu".into(),
             Method::Reference => "schilling-f64".into(),
             Method::Core(f, t) => format!("schilling-{}-t{}", f.name(), t.name()),
-            Method::Supersample(spp, filter) => format!("ss{spp}-{}", filter.name()),
+            Method::Elliptical(f, t) => format!("ellipse-{}-t{}", f.name(), t.name()),
+            Method::Supersample(spp) => format!("ss{spp}"),
         }
     }
 }
 
-/// Per-pixel footprint maps of a Schilling or GPU frame (row 0 at the top; NaN or 0 where
-/// the pixel misses the object).
+/// Per-pixel footprint maps of a footprint method's frame (row 0 at the top; NaN, 255 or 0
+/// where the pixel misses the object); `report::MAPS` gives each one's meaning and unit.
 #[derive(Clone, Debug, Default)]
 pub struct Maps {
-    /// Level of detail.
+    /// Level of detail (levels).
     pub lod: Vec<f32>,
-    /// lambda1 in level-0 texels.
+    /// Semi-axes lambda1, lambda2 of K in level-0 texels (Schilling's methods; empty for the
+    /// GPU peer, which has no ellipse).
     pub lambda1: Vec<f32>,
-    /// lambda2 in level-0 texels.
+    /// See `lambda1`.
     pub lambda2: Vec<f32>,
+    /// Half the probe line: from the centre to the outermost probe plus half a spacing, in
+    /// level-0 texels (Schilling: lambda1; GPU: Pmax/2).
+    pub half_line: Vec<f32>,
     /// Face code (255: no hit).
     pub face: Vec<u8>,
-    /// Major-axis angle in degrees in [0, 180).
+    /// Probe line's angle in degrees in [0, 180).
     pub angle: Vec<f32>,
     /// Probe count (0: no hit).
     pub probes: Vec<i32>,
+    /// Texel fetches.
+    pub fetches: Vec<i32>,
     /// Flag bits.
     pub flags: Vec<u16>,
 }
@@ -91,14 +100,51 @@ pub struct Frame {
     pub image: Image,
     /// Footprint maps (Schilling and GPU methods).
     pub maps: Option<Maps>,
-    /// Wall time of the render in seconds.
+    /// Texel fetches per pixel (0 off the object).
+    pub fetches: Vec<u32>,
+    /// Wall time of the render in seconds (the median over the frames timed).
     pub seconds: f64,
 }
 
-/// What one pixel of a footprint method produced.
+/// One pixel's footprint as the maps show it.
+struct MapPixel {
+    face: u8,
+    lod: f64,
+    /// Semi-axes in face units (Schilling's methods).
+    axes: Option<[f64; 2]>,
+    /// Half the probe line in face units.
+    half_line: f64,
+    /// Unit direction of the probe line.
+    major: [f64; 2],
+    probes: u32,
+    flags: u16,
+}
+
+impl MapPixel {
+    fn schilling(fp: &FootprintF64) -> MapPixel {
+        MapPixel {
+            face: fp.face,
+            lod: fp.lod,
+            axes: Some(fp.axes),
+            half_line: fp.axes[0],
+            major: fp.major,
+            probes: fp.probes,
+            flags: fp.flags,
+        }
+    }
+}
+
+/// What one pixel produced.
 struct PixelOut {
     colour: [f32; 3],
-    fp: Option<FootprintF64>,
+    fetches: u32,
+    map: Option<MapPixel>,
+}
+
+impl PixelOut {
+    fn missed() -> PixelOut {
+        PixelOut { colour: BACKGROUND, fetches: 0, map: None }
+    }
 }
 
 /// Grey shown where no ray hits the object.
@@ -114,8 +160,9 @@ fn to_cube(world: &World, r: DVec3) -> DVec3 {
     world.rotation.map_or(r, |a| a * r)
 }
 
-/// The colour of a footprint: the mean of its N trilinear probes.
-fn shade(world: &World, fp: &FootprintF64) -> [f32; 3] {
+/// The colour of a footprint by the paper's rule: the mean of its N trilinear probes, and
+/// the texel fetches.
+fn shade(world: &World, fp: &FootprintF64) -> ([f32; 3], u32) {
     let probes = shading::probes(fp);
     let mut sum = [0.0f32; 3];
     for (face, uv) in &probes {
@@ -125,7 +172,29 @@ fn shade(world: &World, fp: &FootprintF64) -> [f32; 3] {
         }
     }
     let n = probes.len().max(1) as f32;
-    sum.map(|s| s / n)
+    (sum.map(|s| s / n), probes.len() as u32 * world.env.trilinear_fetches(fp.lod))
+}
+
+/// The colour of a footprint by the elliptical rule (decision 51), its fetches and map.
+fn shade_elliptical(world: &World, fp: &FootprintF64) -> PixelOut {
+    let size = world.env.face_size();
+    let e = shading::elliptical_probes(fp, size, world.max_aniso);
+    let mut sum = [0.0f64; 3];
+    for (face, uv, w) in &e.probes {
+        let c = world.env.trilinear(*face, *uv, e.lod);
+        for i in 0..3 {
+            sum[i] += w * f64::from(c[i]);
+        }
+    }
+    let n = e.probes.len() as u32;
+    let texels = f64::from(size) / 2.0;
+    let map = MapPixel {
+        lod: e.lod,
+        half_line: e.spacing * f64::from(n) / 2.0 / texels,
+        probes: n,
+        ..MapPixel::schilling(fp)
+    };
+    PixelOut { colour: sum.map(|c| c as f32), fetches: n * world.env.trilinear_fetches(e.lod), map: Some(map) }
 }
 
 /// Runs `pixel` over every pixel, rows in parallel.
@@ -141,78 +210,118 @@ fn per_pixel<T: Send>(world: &World, pixel: impl Fn(u32, u32) -> T + Sync) -> Ve
 /// The seed of the ground truth's jitter (a supersampling ladder uses others).
 pub const GROUND_TRUTH_SEED: u64 = 0x5eed;
 
-/// A supersampled frame with its own jitter seed (for the ladder against the ground truth).
-pub fn render_supersampled(world: &World, spp: u32, filter: Filter, seed: u64) -> Frame {
-    let start = std::time::Instant::now();
-    let pixels = per_pixel(world, |x, y| supersample(world, x, y, spp, filter, seed));
-    let seconds = start.elapsed().as_secs_f64();
-    let mut image = Image::new(world.camera.width, world.camera.height);
-    image.pixels = pixels;
-    Frame { image, maps: None, seconds }
+/// The texel fetches of one supersampling ray (a level-0 bilinear lookup).
+pub const RAY_FETCHES: u32 = 4;
+
+/// The median of `frames` (at least 1) timings of `render`, and its last output.
+pub fn timed<T>(frames: u32, mut render: impl FnMut() -> T) -> (T, f64) {
+    let mut seconds = Vec::new();
+    let mut out = None;
+    for _ in 0..frames.max(1) {
+        let start = std::time::Instant::now();
+        out = Some(render());
+        seconds.push(start.elapsed().as_secs_f64());
+    }
+    seconds.sort_by(f64::total_cmp);
+    let median = seconds[seconds.len() / 2];
+    (out.unwrap_or_else(|| unreachable!("at least one frame")), median)
 }
 
-/// Renders a frame with `method`.
-pub fn render(world: &World, method: Method, params: &Params) -> Frame {
-    let start = std::time::Instant::now();
+/// A supersampled frame with its own jitter seed (for the ladder against the ground truth),
+/// timed over `frames` frames.
+pub fn render_supersampled(world: &World, spp: u32, seed: u64, frames: u32) -> Frame {
+    let (pixels, seconds) = timed(frames, || per_pixel(world, |x, y| supersample(world, x, y, spp, seed)));
+    let fetches = pixels.iter().map(|(_, hits)| hits * RAY_FETCHES).collect();
+    let mut image = Image::new(world.camera.width, world.camera.height);
+    image.pixels = pixels.into_iter().map(|(c, _)| c).collect();
+    Frame { image, maps: None, fetches, seconds }
+}
+
+/// Renders a frame with `method`, timed over `frames` frames.
+pub fn render(world: &World, method: Method, params: &Params, frames: u32) -> Frame {
+    if let Method::Supersample(spp) = method {
+        return render_supersampled(world, spp, GROUND_TRUTH_SEED, frames);
+    }
     let (w, h) = (world.camera.width, world.camera.height);
-    let outs: Vec<PixelOut> = match method {
-        Method::Point => per_pixel(world, |x, y| PixelOut { colour: point_sample(world, x, y), fp: None }),
+    let (outs, seconds): (Vec<PixelOut>, f64) = timed(frames, || match method {
+        Method::Point => per_pixel(world, |x, y| point_sample(world, x, y)),
         Method::Gpu => gpu_frame(world),
-        Method::Reference => per_pixel(world, |x, y| footprint_pixel(world, x, y, params, None)),
+        Method::Reference => per_pixel(world, |x, y| footprint_pixel(world, x, y, params, None, false)),
         Method::Core(format, table) => {
-            per_pixel(world, |x, y| footprint_pixel(world, x, y, params, Some((format, table))))
+            per_pixel(world, |x, y| footprint_pixel(world, x, y, params, Some((format, table)), false))
         }
-        Method::Supersample(spp, filter) => per_pixel(world, |x, y| PixelOut {
-            colour: supersample(world, x, y, spp, filter, GROUND_TRUTH_SEED),
-            fp: None,
-        }),
-    };
-    let seconds = start.elapsed().as_secs_f64();
+        Method::Elliptical(format, table) => {
+            per_pixel(world, |x, y| footprint_pixel(world, x, y, params, Some((format, table)), true))
+        }
+        Method::Supersample(_) => unreachable!("rendered above"),
+    });
     let mut image = Image::new(w, h);
     for (i, o) in outs.iter().enumerate() {
         image.pixels[i] = o.colour;
     }
-    let maps = outs.iter().any(|o| o.fp.is_some()).then(|| maps(world, &outs));
-    Frame { image, maps, seconds }
+    let maps = outs.iter().any(|o| o.map.is_some()).then(|| maps(world, &outs));
+    Frame { image, maps, fetches: outs.iter().map(|o| o.fetches).collect(), seconds }
 }
 
 fn maps(world: &World, outs: &[PixelOut]) -> Maps {
     let texels = world.env.face_size() as f64 / 2.0;
+    let ellipse = outs.iter().any(|o| o.map.as_ref().is_some_and(|m| m.axes.is_some()));
     let mut m = Maps::default();
     for o in outs {
-        match &o.fp {
-            Some(fp) => {
-                m.lod.push(fp.lod as f32);
-                m.lambda1.push((fp.axes[0] * texels) as f32);
-                m.lambda2.push((fp.axes[1] * texels) as f32);
-                m.face.push(fp.face);
-                m.angle.push(fp.major[1].atan2(fp.major[0]).to_degrees().rem_euclid(180.0) as f32);
-                m.probes.push(fp.probes as i32);
-                m.flags.push(fp.flags);
+        match &o.map {
+            Some(p) => {
+                m.lod.push(p.lod as f32);
+                if ellipse {
+                    let axes = p.axes.unwrap_or([f64::NAN; 2]);
+                    m.lambda1.push((axes[0] * texels) as f32);
+                    m.lambda2.push((axes[1] * texels) as f32);
+                }
+                m.half_line.push((p.half_line * texels) as f32);
+                m.face.push(p.face);
+                m.angle.push(p.major[1].atan2(p.major[0]).to_degrees().rem_euclid(180.0) as f32);
+                m.probes.push(p.probes as i32);
+                m.flags.push(p.flags);
             }
             None => {
                 m.lod.push(f32::NAN);
-                m.lambda1.push(f32::NAN);
-                m.lambda2.push(f32::NAN);
+                if ellipse {
+                    m.lambda1.push(f32::NAN);
+                    m.lambda2.push(f32::NAN);
+                }
+                m.half_line.push(f32::NAN);
                 m.face.push(255);
                 m.angle.push(f32::NAN);
                 m.probes.push(0);
                 m.flags.push(0);
             }
         }
+        m.fetches.push(o.fetches as i32);
     }
     m
 }
 
-fn footprint_pixel(world: &World, x: u32, y: u32, params: &Params, core: Option<(Format, TableMode)>) -> PixelOut {
+/// A Schilling pixel: the footprint from the reference or the core, its probes by the
+/// paper's rule or (`elliptical`) decision 51's.
+fn footprint_pixel(
+    world: &World,
+    x: u32,
+    y: u32,
+    params: &Params,
+    core: Option<(Format, TableMode)>,
+    elliptical: bool,
+) -> PixelOut {
     let Some((f, _)) = world.fragment(x, y, params) else {
-        return PixelOut { colour: BACKGROUND, fp: None };
+        return PixelOut::missed();
     };
     let fp = match core {
         None => reference::footprint(&f),
         Some((format, table)) => formats::evaluate(&f, world.effects, format, table),
     };
-    PixelOut { colour: shade(world, &fp), fp: Some(fp) }
+    if elliptical {
+        return shade_elliptical(world, &fp);
+    }
+    let (colour, fetches) = shade(world, &fp);
+    PixelOut { colour, fetches, map: Some(MapPixel::schilling(&fp)) }
 }
 
 /// The perturbed unit normal a sub-ray sees: the exact surface normal with the level-0
@@ -233,35 +342,39 @@ fn ray_colour(world: &World, x: f64, y: f64) -> Option<[f32; 3]> {
     Some(world.env.bilinear_dir(r, 0))
 }
 
-fn point_sample(world: &World, x: u32, y: u32) -> [f32; 3] {
-    ray_colour(world, x as f64 + 0.5, y as f64 + 0.5).unwrap_or(BACKGROUND)
+fn point_sample(world: &World, x: u32, y: u32) -> PixelOut {
+    match ray_colour(world, x as f64 + 0.5, y as f64 + 0.5) {
+        Some(colour) => PixelOut { colour, fetches: RAY_FETCHES, map: None },
+        None => PixelOut::missed(),
+    }
 }
 
-/// Stratified supersampling of pixel (x, y) with `spp` (a square number) rays.
-pub fn supersample(world: &World, x: u32, y: u32, spp: u32, filter: Filter, seed: u64) -> [f32; 3] {
+/// Stratified supersampling of pixel (x, y) with `spp` (a square number) rays weighted by
+/// the tent filter: the colour and the rays that hit the object.
+pub fn supersample(world: &World, x: u32, y: u32, spp: u32, seed: u64) -> ([f32; 3], u32) {
     let n = (spp as f64).sqrt().round().max(1.0) as u32;
     let mut rng = Pcg64::seed_from_u64(seed ^ ((y as u64) << 32 | x as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
     let mut sum = [0.0f64; 3];
-    let mut weight = 0.0;
+    let (mut weight, mut hits) = (0.0, 0);
     for i in 0..n {
         for j in 0..n {
-            let sx = (i as f64 + rng.random::<f64>()) / n as f64;
-            let sy = (j as f64 + rng.random::<f64>()) / n as f64;
-            let (dx, dy, w) = match filter {
-                Filter::Box => (sx - 0.5, sy - 0.5, 1.0),
-                Filter::Tent => {
-                    let (dx, dy) = (2.0 * sx - 1.0, 2.0 * sy - 1.0);
-                    (dx, dy, (1.0 - dx.abs()) * (1.0 - dy.abs()))
+            let dx = 2.0 * (i as f64 + rng.random::<f64>()) / n as f64 - 1.0;
+            let dy = 2.0 * (j as f64 + rng.random::<f64>()) / n as f64 - 1.0;
+            let w = (1.0 - dx.abs()) * (1.0 - dy.abs());
+            let c = match ray_colour(world, x as f64 + 0.5 + dx, y as f64 + 0.5 + dy) {
+                Some(c) => {
+                    hits += 1;
+                    c
                 }
+                None => BACKGROUND,
             };
-            let c = ray_colour(world, x as f64 + 0.5 + dx, y as f64 + 0.5 + dy).unwrap_or(BACKGROUND);
             for k in 0..3 {
                 sum[k] += w * c[k] as f64;
             }
             weight += w;
         }
     }
-    sum.map(|s| (s / weight.max(1e-300)) as f32)
+    (sum.map(|s| (s / weight.max(1e-300)) as f32), hits)
 }
 
 /// Whether every ray within one pixel of the centre of (x, y) hits the object: metrics
@@ -315,7 +428,8 @@ pub fn gpu_footprint(r: DVec3, dr_dx: DVec3, dr_dy: DVec3, face_size: u32, max_a
 }
 
 /// The GPU peer over the frame: each pixel's reflected vector (with the bump's mean slope,
-/// as a mip-mapped normal map gives), coarse derivatives per 2x2 quad; a quad partner that
+/// as a mip-mapped normal map gives), fine derivatives per 2x2 quad (each pixel's own row
+/// and column of its quad); a quad partner that
 /// misses the object is replaced by the pixel on the other side, or the derivative is 0.
 fn gpu_frame(world: &World) -> Vec<PixelOut> {
     let (w, h) = (world.camera.width, world.camera.height);
@@ -358,7 +472,7 @@ fn gpu_frame(world: &World) -> Vec<PixelOut> {
         .map(|i| {
             let (x, y) = (i % w as i64, i / w as i64);
             let Some(r) = at(x, y) else {
-                return PixelOut { colour: BACKGROUND, fp: None };
+                return PixelOut::missed();
             };
             // Raster y grows downwards; dv/dy is one pixel up.
             let g = gpu_footprint(r, diff(x, y, 1, 0), -diff(x, y, 0, 1), size, world.max_aniso);
@@ -371,18 +485,12 @@ fn gpu_frame(world: &World) -> Vec<PixelOut> {
                     sum[j] += c[j];
                 }
             }
-            let len = g.axis[0].hypot(g.axis[1]) / 2.0;
-            let fp = FootprintF64 {
-                face: g.face,
-                uv: g.uv,
-                k: [0.0; 3],
-                axes: [len, len / g.probes as f64],
-                major: if len > 0.0 { [g.axis[0] / (2.0 * len), g.axis[1] / (2.0 * len)] } else { [0.0, 1.0] },
-                probes: g.probes,
-                lod: g.lod,
-                flags: 0,
-            };
-            PixelOut { colour: sum.map(|s| s / g.probes as f32), fp: Some(fp) }
+            // The probes span +-|axis|/2: Pmax/2 texels.
+            let half_line = g.axis[0].hypot(g.axis[1]) / 2.0;
+            let major = if half_line > 0.0 { g.axis.map(|a| a / (2.0 * half_line)) } else { [0.0, 1.0] };
+            let map = MapPixel { face: g.face, lod: g.lod, axes: None, half_line, major, probes: g.probes, flags: 0 };
+            let fetches = g.probes * world.env.trilinear_fetches(g.lod);
+            PixelOut { colour: sum.map(|s| s / g.probes as f32), fetches, map: Some(map) }
         })
         .collect()
 }

@@ -1,7 +1,8 @@
-//! One scene's experiment: ground truth, the pixel-radius study, every method side by side,
-//! the core's footprint errors against the f64 reference, and the supersampling ladder.
+//! One scene's experiment: ground truth (one pixel filter, decision 50), the pixel-radius
+//! study, every method side by side with the derived parameters, the core's footprint
+//! errors against the f64 reference, and the supersampling ladder.
 
-use crate::experiment::render::{self, Filter, Frame, Maps, Method};
+use crate::experiment::render::{self, Frame, Maps, Method};
 use crate::imaging::{self, Image};
 use crate::numeric::compare::quantile;
 use crate::numeric::formats::{Format, TableMode};
@@ -20,12 +21,14 @@ pub struct Options {
     pub formats: Vec<Format>,
     /// Eigenvector modes to render.
     pub tables: Vec<TableMode>,
-    /// Pixel radii of the study.
+    /// Pixel radii of the study (the derived one is always added).
     pub radii: Vec<f64>,
-    /// K3 weights of the study (bump scenes).
+    /// K3 weights of the study on bump scenes (the derived one is always added).
     pub k3_scales: Vec<f64>,
-    /// Which methods besides the ground truth (point, gpu, reference, core).
+    /// Which methods besides the ground truth ([`render::METHOD_NAMES`]).
     pub methods: Vec<String>,
+    /// Frames timed per method and per matching supersampling rate (the median is kept).
+    pub frames: u32,
 }
 
 impl Options {
@@ -36,9 +39,10 @@ impl Options {
             ladder: vec![1, 4, 16, 64, 256, 1024],
             formats: vec![Format::Fx32, Format::Fx16, Format::F32],
             tables: vec![TableMode::Table10, TableMode::Exact],
-            radii: vec![0.5, 0.75, 1.0],
-            k3_scales: vec![0.5, 1.0, 2.0],
-            methods: ["point", "gpu", "reference", "core"].map(String::from).to_vec(),
+            radii: vec![0.5, 0.6, 0.8, 0.9, 1.0],
+            k3_scales: vec![1.0, 2.0],
+            methods: render::METHOD_NAMES.map(String::from).to_vec(),
+            frames: 5,
         }
     }
 
@@ -49,8 +53,8 @@ impl Options {
             ladder: vec![1, 4, 16, 64],
             formats: vec![Format::Fx32],
             tables: vec![TableMode::Table10, TableMode::Exact],
-            radii: vec![0.5, 0.75, 1.0],
-            k3_scales: vec![1.0],
+            radii: vec![0.5, 1.0],
+            k3_scales: vec![],
             ..Options::full()
         }
     }
@@ -65,14 +69,57 @@ pub struct Quality {
     pub ssim: f64,
 }
 
+/// Mean and max of a frame's texel fetches per pixel over the interior pixels.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Fetches {
+    /// Mean per pixel.
+    pub mean: f64,
+    /// Max per pixel.
+    pub max: u32,
+}
+
+impl Fetches {
+    fn of(frame: &Frame, interior: &[bool]) -> Fetches {
+        let counted: Vec<u32> = frame.fetches.iter().zip(interior).filter(|(_, i)| **i).map(|(f, _)| *f).collect();
+        let mean = counted.iter().map(|f| f64::from(*f)).sum::<f64>() / counted.len().max(1) as f64;
+        Fetches { mean, max: counted.into_iter().max().unwrap_or(0) }
+    }
+}
+
 /// One method's results.
 pub struct MethodResult {
     /// The method.
     pub method: Method,
     /// Its frame.
     pub frame: Frame,
-    /// Against the box and the tent ground truth.
-    pub quality: [Quality; 2],
+    /// Against the ground truth.
+    pub quality: Quality,
+    /// Texel fetches per interior pixel.
+    pub fetches: Fetches,
+}
+
+/// One rate of the supersampling ladder.
+#[derive(Clone, Copy, Debug)]
+pub struct LadderStep {
+    /// Rays per pixel.
+    pub spp: u32,
+    /// PSNR against the ground truth.
+    pub psnr: f64,
+    /// Seconds per frame (the median of [`Options::frames`] where a method's match).
+    pub seconds: f64,
+    /// Texel fetches per interior pixel.
+    pub fetches: Fetches,
+}
+
+/// The supersampling rate that matches a footprint method.
+#[derive(Clone, Copy, Debug)]
+pub struct Match {
+    /// The smallest ladder rate whose PSNR reaches the method's.
+    pub spp: u32,
+    /// Its time per frame over the method's.
+    pub time_ratio: f64,
+    /// Its mean texel fetches over the method's.
+    pub fetch_ratio: f64,
 }
 
 /// The core's footprints against the f64 reference's, per pixel.
@@ -103,18 +150,18 @@ pub struct CoreErrors {
 pub struct SceneRun {
     /// Frame size.
     pub size: (u32, u32),
-    /// The ground truths (box, tent).
-    pub ground_truth: [Frame; 2],
-    /// The study: (pixel_radius, k3_scale, PSNR box, PSNR tent).
-    pub radius_study: Vec<(f64, f64, f64, f64)>,
-    /// The parameters the methods ran with (the study's best) and the filter they won on.
-    pub best: (Params, Filter),
+    /// The ground truth (the tent filter).
+    pub ground_truth: Frame,
+    /// The study: (pixel_radius, k3_scale, PSNR) of Schilling's f64 method.
+    pub radius_study: Vec<(f64, f64, f64)>,
+    /// The parameters the methods ran with ([`render::derived_params`]).
+    pub params: Params,
     /// Every method.
     pub methods: Vec<MethodResult>,
     /// The core against the reference, per format and table.
     pub core_errors: Vec<CoreErrors>,
-    /// The ladder against the best filter's ground truth: (spp, PSNR, seconds).
-    pub ladder: Vec<(u32, f64, f64)>,
+    /// The ladder against the ground truth.
+    pub ladder: Vec<LadderStep>,
     /// Interior pixels (metrics count these).
     pub interior: Vec<bool>,
 }
@@ -173,25 +220,31 @@ fn core_errors(name: String, core: &Maps, reference: &Maps) -> CoreErrors {
     e
 }
 
-/// The methods `opts` asks for, Schilling's with `params`.
+/// The methods `opts` asks for (names of [`render::METHOD_NAMES`]).
 fn methods(opts: &Options) -> Vec<Method> {
     let mut m = Vec::new();
     for name in &opts.methods {
+        let each = |kind: fn(Format, TableMode) -> Method| {
+            opts.formats.iter().flat_map(move |f| opts.tables.iter().map(move |t| kind(*f, *t)))
+        };
         match name.as_str() {
             "point" => m.push(Method::Point),
             "gpu" => m.push(Method::Gpu),
             "reference" => m.push(Method::Reference),
-            "core" => {
-                for f in &opts.formats {
-                    for t in &opts.tables {
-                        m.push(Method::Core(*f, *t));
-                    }
-                }
-            }
+            "ellipse" => m.extend(each(Method::Elliptical)),
+            "core" => m.extend(each(Method::Core)),
             _ => {}
         }
     }
     m
+}
+
+/// `values` with `derived` added, ascending, without repeats.
+fn with_derived(values: &[f64], derived: f64) -> Vec<f64> {
+    let mut v: Vec<f64> = values.iter().copied().chain([derived]).collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v
 }
 
 /// Runs the experiment; `progress` is told each step's name.
@@ -200,38 +253,25 @@ pub fn run(world: &World, opts: &Options, progress: &dyn Fn(&str)) -> SceneRun {
     progress("interior mask");
     let interior: Vec<bool> =
         (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| render::interior(world, x, y)).collect();
-    progress("ground truth (box)");
-    let gt_box = render::render(world, Method::Supersample(opts.ground_truth_spp, Filter::Box), &Params::default());
-    progress("ground truth (tent)");
-    let gt_tent = render::render(world, Method::Supersample(opts.ground_truth_spp, Filter::Tent), &Params::default());
-    let k3s = if world.effects.bump { opts.k3_scales.clone() } else { vec![1.0] };
+    progress("ground truth");
+    let gt = render::render(world, Method::Supersample(opts.ground_truth_spp), &Params::default(), 1);
+    let params = render::derived_params();
+    let k3s = if world.effects.bump { with_derived(&opts.k3_scales, params.k3_scale) } else { vec![params.k3_scale] };
     let mut study = Vec::new();
-    let mut best = (Params::default(), Filter::Tent, f64::NEG_INFINITY);
-    for &pixel_radius in &opts.radii {
+    for &pixel_radius in &with_derived(&opts.radii, params.pixel_radius) {
         for &k3_scale in &k3s {
-            progress(&format!("study rho {pixel_radius} k3 {k3_scale}"));
-            let params = Params { pixel_radius, k3_scale };
-            let f = render::render(world, Method::Reference, &params);
-            let b = quality(&f.image, &gt_box.image, &interior, world).psnr;
-            let t = quality(&f.image, &gt_tent.image, &interior, world).psnr;
-            study.push((pixel_radius, k3_scale, b, t));
-            for (psnr, filter) in [(b, Filter::Box), (t, Filter::Tent)] {
-                if psnr > best.2 {
-                    best = (params, filter, psnr);
-                }
-            }
+            progress(&format!("study rho {pixel_radius:.3} k3 {k3_scale:.3}"));
+            let f = render::render(world, Method::Reference, &Params { pixel_radius, k3_scale }, 1);
+            study.push((pixel_radius, k3_scale, quality(&f.image, &gt.image, &interior, world).psnr));
         }
     }
-    let params = best.0;
     let mut results = Vec::new();
     for m in methods(opts) {
         progress(&m.name());
-        let frame = render::render(world, m, &params);
-        let quality = [
-            quality(&frame.image, &gt_box.image, &interior, world),
-            quality(&frame.image, &gt_tent.image, &interior, world),
-        ];
-        results.push(MethodResult { method: m, frame, quality });
+        let frame = render::render(world, m, &params, opts.frames);
+        let quality = quality(&frame.image, &gt.image, &interior, world);
+        let fetches = Fetches::of(&frame, &interior);
+        results.push(MethodResult { method: m, frame, quality, fetches });
     }
     let reference_maps = results.iter().find(|r| r.method == Method::Reference).and_then(|r| r.frame.maps.clone());
     let core_errors = match &reference_maps {
@@ -244,23 +284,38 @@ pub fn run(world: &World, opts: &Options, progress: &dyn Fn(&str)) -> SceneRun {
             .collect(),
         None => Vec::new(),
     };
-    let gt_best = if best.1 == Filter::Box { &gt_box } else { &gt_tent };
     let mut ladder = Vec::new();
     for &spp in &opts.ladder {
         progress(&format!("ladder {spp} spp"));
-        let f = render::render_supersampled(world, spp, best.1, 0xabc0 + spp as u64);
-        ladder.push((spp, quality(&f.image, &gt_best.image, &interior, world).psnr, f.seconds));
+        let f = render::render_supersampled(world, spp, 0xabc0 + spp as u64, 1);
+        let psnr = quality(&f.image, &gt.image, &interior, world).psnr;
+        ladder.push(LadderStep { spp, psnr, seconds: f.seconds, fetches: Fetches::of(&f, &interior) });
+    }
+    // The rates that match a footprint method are timed as the methods are.
+    let matched: Vec<u32> = results
+        .iter()
+        .filter(|r| r.frame.maps.is_some())
+        .filter_map(|r| first_match(&ladder, r.quality.psnr))
+        .collect();
+    for step in ladder.iter_mut().filter(|s| matched.contains(&s.spp)) {
+        progress(&format!("timing {} spp", step.spp));
+        step.seconds = render::render_supersampled(world, step.spp, 0xabc0 + step.spp as u64, opts.frames).seconds;
     }
     SceneRun {
         size: (w, h),
-        ground_truth: [gt_box, gt_tent],
+        ground_truth: gt,
         radius_study: study,
-        best: (params, best.1),
+        params,
         methods: results,
         core_errors,
         ladder,
         interior,
     }
+}
+
+/// The smallest ladder rate whose PSNR reaches `psnr`.
+fn first_match(ladder: &[LadderStep], psnr: f64) -> Option<u32> {
+    ladder.iter().find(|s| s.psnr >= psnr).map(|s| s.spp)
 }
 
 impl SceneRun {
@@ -269,13 +324,17 @@ impl SceneRun {
         self.methods.iter().find(|r| r.method == m)
     }
 
-    /// The headline: the smallest ladder rate reaching the f64 footprint method's PSNR on
-    /// the best filter, and its time over the footprint method's (None if none reaches it).
-    pub fn headline(&self) -> Option<(u32, f64)> {
-        let r = self.result(Method::Reference)?;
-        let i = usize::from(self.best.1 == Filter::Tent);
-        let target = r.quality[i].psnr;
-        self.ladder.iter().find(|(_, psnr, _)| *psnr >= target).map(|(spp, _, s)| (*spp, s / r.frame.seconds.max(1e-9)))
+    /// The supersampling rate that reaches method `m`'s PSNR, with its time and fetch ratios
+    /// (None if `m` did not run or no rate reaches it).
+    pub fn matching(&self, m: Method) -> Option<Match> {
+        let r = self.result(m)?;
+        let spp = first_match(&self.ladder, r.quality.psnr)?;
+        let step = self.ladder.iter().find(|s| s.spp == spp)?;
+        Some(Match {
+            spp,
+            time_ratio: step.seconds / r.frame.seconds.max(1e-9),
+            fetch_ratio: step.fetches.mean / r.fetches.mean.max(1e-9),
+        })
     }
 
     /// The flag names and their counts for a core run.

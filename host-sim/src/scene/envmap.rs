@@ -266,19 +266,35 @@ impl CubeMap {
         bilinear_weighted(fx, fy, |x, y| self.texel_seamless(face, level, x, y))
     }
 
-    /// Trilinear sample: `lod` clamped to [0, levels - 1] (NaN as 0), the linear blend of the
-    /// bilinear samples of the two levels around it.
-    pub fn trilinear(&self, face: u8, uv: [f64; 2], lod: f64) -> [f32; 3] {
+    /// The level below `lod` clamped to [0, levels - 1] (NaN as 0) and the blend towards the
+    /// next one.
+    fn levels_at(&self, lod: f64) -> (usize, f32) {
         let top = (self.levels() - 1) as f64;
         let lod = if lod > 0.0 { lod.min(top) } else { 0.0 };
         let l0 = lod.floor();
-        let t = (lod - l0) as f32;
-        let a = self.bilinear(face, uv, l0 as usize);
+        (l0 as usize, (lod - l0) as f32)
+    }
+
+    /// Trilinear sample: `lod` clamped to [0, levels - 1] (NaN as 0), the linear blend of the
+    /// bilinear samples of the two levels around it.
+    pub fn trilinear(&self, face: u8, uv: [f64; 2], lod: f64) -> [f32; 3] {
+        let (l0, t) = self.levels_at(lod);
+        let a = self.bilinear(face, uv, l0);
         if t == 0.0 {
             return a;
         }
-        let b = self.bilinear(face, uv, l0 as usize + 1);
+        let b = self.bilinear(face, uv, l0 + 1);
         [0, 1, 2].map(|k| a[k] + t * (b[k] - a[k]))
+    }
+
+    /// The texels one [`CubeMap::trilinear`] sample at `lod` reads: 4 on one level (lod
+    /// clamped to 0 or the top, or whole), else 8.
+    pub fn trilinear_fetches(&self, lod: f64) -> u32 {
+        if self.levels_at(lod).1 == 0.0 {
+            4
+        } else {
+            8
+        }
     }
 
     /// [`CubeMap::bilinear`] in direction `dir` (any length).

@@ -47,22 +47,89 @@ pub fn bumped_normal(n_i: DVec3, bump: &BumpF64) -> DVec3 {
     perturbed_normal(n_i, bump_frame(n_i, bump.h), bump.b)
 }
 
+/// A point `t` face units along `dir` from `uv` on `face`; beyond [-1, 1]^2 it continues
+/// on the face its direction selects (the inverse of method.md section 1, then a new face
+/// selection).
+fn along(face: u8, uv: [f64; 2], dir: [f64; 2], t: f64) -> (u8, [f64; 2]) {
+    let p = [uv[0] + t * dir[0], uv[1] + t * dir[1]];
+    if p[0].abs() <= 1.0 && p[1].abs() <= 1.0 {
+        (face, p)
+    } else {
+        face_uv(face_dir(face, p))
+    }
+}
+
 /// The N texture probes of a footprint (step 10): `centre + (k + 1/2 - N/2) (2 lambda1/N) r1`
-/// on the footprint's face, k = 0..N-1; a probe beyond [-1, 1]^2 continues on the face its
-/// direction selects (the inverse of method.md section 1, then a new face selection).
+/// on the footprint's face, k = 0..N-1, continuing across faces.
 pub fn probes(fp: &FootprintF64) -> Vec<(u8, [f64; 2])> {
     let n = f64::from(fp.probes);
     (0..fp.probes)
-        .map(|k| {
-            let t = (f64::from(k) + 0.5 - n / 2.0) * 2.0 * fp.axes[0] / n;
-            let uv = [fp.uv[0] + t * fp.major[0], fp.uv[1] + t * fp.major[1]];
-            if uv[0].abs() <= 1.0 && uv[1].abs() <= 1.0 {
-                (fp.face, uv)
-            } else {
-                face_uv(face_dir(fp.face, uv))
-            }
-        })
+        .map(|k| along(fp.face, fp.uv, fp.major, (f64::from(k) + 0.5 - n / 2.0) * 2.0 * fp.axes[0] / n))
         .collect()
+}
+
+/// The variance (level-0 texels squared, per axis) of one trilinear probe at `lod`: the mip
+/// chain's box of 2^lod texels, (4^lod - 1)/12, plus the bilinear tent of half-width 2^lod,
+/// 4^lod/6: (4^lod - 1/3)/4 (1/6 at level 0).
+pub fn probe_variance(lod: f64) -> f64 {
+    (4f64.powf(lod) - 1.0 / 3.0) / 4.0
+}
+
+/// How close to a whole level the elliptical rule's lod is snapped to it (decision 51): a
+/// probe 2^(1/4) = 1.19 times too wide or narrow at most, half the fetches of a trilinear one.
+pub const SNAP: f64 = 0.25;
+
+/// The elliptical rule's probes (decision 51): face, face coordinates and weight of each.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EllipticalProbes {
+    /// (face, uv, weight) per probe, along the major axis; the weights sum to 1.
+    pub probes: Vec<(u8, [f64; 2], f64)>,
+    /// Level of detail of every probe.
+    pub lod: f64,
+    /// Distance between neighbouring probes in level-0 texels (0 for one probe).
+    pub spacing: f64,
+}
+
+/// The elliptical probe rule (decision 51) for a footprint on a face of `face_size` texels.
+/// With `sigma_i = L_i/sqrt(3)` (`L_i = lambda_i face_size/2` texels: the second moment of
+/// the paper's equal probes over +-lambda1, decision 50):
+/// - the minor axis sets the level where one probe's variance is sigma2^2,
+///   `lod_minor = log2(4 sigma2^2 + 1/3)/2` ([`probe_variance`]), at least 0;
+/// - the probes along r1 carry the rest, `rest = sigma1^2 - probe_variance(lod_minor)`:
+///   `N = clamp(ceil(2 sqrt(rest) / sqrt(probe_variance(lod_minor))), 1, max_aniso)`: the
+///   Gaussian's +-2 sqrt(rest) at about one probe per texel of the level (2 probe
+///   deviations), no power of two;
+/// - probe k sits at `u_k d` along r1, `u_k = k - (N-1)/2`, weighted `w_k = exp(-2 (2 u_k /
+///   (N-1))^2)` (Feline's Gaussian, alpha 2 over the line's half-length), the spacing d such
+///   that the weighted variance is the rest: `d^2 sum w u^2 / sum w = rest`;
+/// - `lod = max(lod_minor, log2 d)` (probes no further apart than a texel of their level),
+///   clamped to [0, log2 face_size]; within [`SNAP`] of a whole level it is that level (one
+///   bilinear lookup: 4 texel fetches instead of 8).
+pub fn elliptical_probes(fp: &FootprintF64, face_size: u32, max_aniso: u32) -> EllipticalProbes {
+    let texels = f64::from(face_size) / 2.0;
+    let top = f64::from(face_size.max(1)).log2();
+    let sigma = fp.axes.map(|l| l * texels / 3f64.sqrt());
+    let lod_minor = ((4.0 * sigma[1] * sigma[1] + 1.0 / 3.0).log2() / 2.0).clamp(0.0, top);
+    let rest = (sigma[0] * sigma[0] - probe_variance(lod_minor)).max(0.0);
+    let ratio = 2.0 * rest.sqrt() / probe_variance(lod_minor).sqrt();
+    let n = ratio.ceil().clamp(1.0, f64::from(max_aniso.max(1))) as u32;
+    let offsets: Vec<f64> = (0..n).map(|k| f64::from(k) - f64::from(n - 1) / 2.0).collect();
+    let weights: Vec<f64> =
+        offsets.iter().map(|u| if n > 1 { (-2.0 * (2.0 * u / f64::from(n - 1)).powi(2)).exp() } else { 1.0 }).collect();
+    let total: f64 = weights.iter().sum();
+    let spread = offsets.iter().zip(&weights).map(|(u, w)| w * u * u).sum::<f64>() / total;
+    let spacing = if spread > 0.0 { (rest / spread).sqrt() } else { 0.0 };
+    let lod = if spacing > 0.0 { lod_minor.max(spacing.log2()) } else { lod_minor }.clamp(0.0, top);
+    let lod = if (lod - lod.round()).abs() < SNAP { lod.round() } else { lod };
+    let probes = offsets
+        .iter()
+        .zip(&weights)
+        .map(|(u, w)| {
+            let (face, uv) = along(fp.face, fp.uv, fp.major, u * spacing / texels);
+            (face, uv, w / total)
+        })
+        .collect();
+    EllipticalProbes { probes, lod, spacing }
 }
 
 #[cfg(test)]
