@@ -4,7 +4,8 @@
 //
 // The including module (a bench `footprint vectors` writes, tb_<file>.v) declares, before
 // `include "tb_common.vh"`:
-//   parameter WB, NVEC (vector count, from the manifest: never an X sentinel), VECTORS (path)
+//   parameter WB, NVEC (vector count, from the manifest: never an X sentinel), VECTORS (path),
+//   LABEL (the name of its closing line: VECTORS, or VECTORS@<module> for a second bench of a file)
 //   localparam NF (fields per vector: its header fields_<file>.vh)
 // and then, per vector i: drives its inputs from w(k) / word(k), waits #1, calls
 // check("name", k, actual) for every output field, and next_vector; at the end report.
@@ -71,11 +72,11 @@ endtask
 
 task report;
     begin
-        $display("%0s: %0d passed, %0d failed", VECTORS, passed, failed);
+        $display("%0s: %0d passed, %0d failed", LABEL, passed, failed);
         // In a suite a $fatal would end every other testbench before its report (each then
         // counted as wholly failed): there the closing line is the verdict hdl-tests/run reads.
         if (STANDALONE && (failed != 0 || passed != NVEC))
-            $fatal(1, "%0s: %0d of %0d vectors failed", VECTORS, failed, NVEC);
+            $fatal(1, "%0s: %0d of %0d vectors failed", LABEL, failed, NVEC);
         ok = failed == 0 && passed == NVEC;
         done = 1;
         if (STANDALONE) $finish;

@@ -176,7 +176,23 @@ fn check_verilog(out: &Path) -> std::collections::BTreeMap<String, (String, Stri
         assert!(top.contains(&instance), "{stage}: {instance}");
         texts.insert(stage.to_string(), (header, bench));
     }
-    assert_eq!(top.matches(".STANDALONE(0)").count(), texts.len(), "every file, once");
+    // fp_pipe's stall bench: the unit's vectors and ports behind the handshake.
+    let pipe = &m["pipe"];
+    let (unit_bench, pipe_bench) = (&texts["unit"].1, read(pipe["bench"].as_str().unwrap()));
+    assert_eq!(
+        (&pipe["module"], &pipe["file"], &pipe["header"]),
+        (&"fp_pipe".into(), &"unit.hex".into(), &"fields_unit.vh".into())
+    );
+    assert_eq!(pipe["parameters"]["LATENCY"], m["pipe_latency_cycles"]);
+    for port in ["rst", "in_valid", "in_ready", "out_valid", "out_ready"] {
+        assert!(pipe_bench.contains(&format!("        .{port}({port})")), "pipe: {port}");
+    }
+    for line in unit_bench.lines().filter(|l| l.trim_start().starts_with("check(") || l.contains(" = w(")) {
+        assert!(pipe_bench.contains(line.trim()), "pipe: {line}");
+    }
+    let unit = m["files"].as_array().unwrap().iter().find(|f| f["stage"] == "unit").unwrap();
+    assert!(top.contains(&format!(".NVEC({}), .VECTORS(\"unit.hex\"), .STANDALONE(0)) t_pipe ();", unit["vectors"])));
+    assert_eq!(top.matches(".STANDALONE(0)").count(), texts.len() + 1, "every file once, and the pipe");
     texts
 }
 

@@ -4,7 +4,7 @@
 use super::bench::{self, SetParameters, SET_TOP};
 use super::fields::{Kind, EXP_BITS};
 use super::record::Exported;
-use super::{Options, VectorsError, UNIT, UNIT_LATENCY, UNREACHABLE};
+use super::{Options, VectorsError, PIPE_LATENCY, UNIT, UNIT_LATENCY, UNREACHABLE};
 use crate::imaging::{create_dir, write_atomic};
 use footprint_core::{EffectSet, Face, Flags, StageKind};
 use serde_json::{json, Value};
@@ -43,7 +43,7 @@ pub(super) fn write(
     let entries = opts.table.entries().unwrap_or(0);
     let set = SetParameters { word_bits: *word_bits as u32, effects, entries, latency: UNIT_LATENCY };
     let put = |name: &str, text: &str| write_atomic(&out.join(name), text.as_bytes());
-    let (mut files, mut benches) = (Vec::new(), Vec::new());
+    let (mut files, mut benches, mut pipe) = (Vec::new(), Vec::new(), None);
     for (stage, file) in &ex.stages {
         let names: Vec<&str> = file.fields.iter().map(|f| f.name.as_str()).collect();
         let mut text = format!(
@@ -82,8 +82,21 @@ pub(super) fn write(
             "header": header,
             "bench": tb,
         }));
-        benches.push((*stage, file.count, parameters));
+        if *stage == UNIT {
+            put(&format!("tb_{}.v", bench::PIPE), &bench::pipe_bench(&file.fields)?)?;
+            pipe = Some((bench::PIPE, UNIT, file.count, bench::pipe_parameters(&set, PIPE_LATENCY)));
+        }
+        benches.push((*stage, *stage, file.count, parameters));
     }
+    let pipe = pipe.ok_or_else(|| VectorsError::Internal("no unit vectors".into()))?;
+    let pipe_json = json!({
+        "module": format!("fp_{}", pipe.0),
+        "file": format!("{UNIT}.hex"),
+        "header": format!("fields_{UNIT}.vh"),
+        "bench": format!("tb_{}.v", pipe.0),
+        "parameters": pipe.3.iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
+    });
+    benches.push(pipe);
     let top = format!("{SET_TOP}.v");
     put(&top, &bench::set_top(&benches))?;
     let manifest = json!({
@@ -104,6 +117,8 @@ pub(super) fn write(
         "unrepresentable": ex.unrepresentable,
         "unreachable_flags": UNREACHABLE,
         "unit_latency_cycles": UNIT_LATENCY,
+        "pipe_latency_cycles": PIPE_LATENCY,
+        "pipe": pipe_json,
         "files": files,
         "stages": StageKind::ALL.map(StageKind::name),
         "unit": UNIT,

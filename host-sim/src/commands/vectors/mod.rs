@@ -41,6 +41,10 @@ const UNREACHABLE: &[&str] = &["div_guard"];
 /// Clocks from a fragment's inputs to its footprint in the RTL unit (`hdl-tests/rtl/fp_unit.v`:
 /// one combinational datapath, registered outputs); its testbench reads it from the manifest.
 const UNIT_LATENCY: u32 = 1;
+/// Clocks from a fragment taken by `hdl-tests/rtl/fp_pipe.v` to its footprint offered, at
+/// full rate (a register after each of its 11 stages, one into its output FIFO); the stall
+/// bench requires it.
+const PIPE_LATENCY: u32 = 12;
 /// The whole unit's file and module (`unit.hex`, `fp_unit`), beside the core's stages.
 pub const UNIT: &str = "unit";
 
