@@ -24,6 +24,7 @@ Recipes (each installs the tools its suite needs first):
   mixed-costs [FORMAT...]  x86 instructions per fragment per effect set (callgrind, fat LTO) as a Markdown table
   intmath-costs            instructions per call of the core's intmath on both targets and x86 (firmware/intmath-costs)
   area [ARGS...]           yosys area per stage and format -> hdl-tests/area.md and README (hdl-tests/area ARGS)
+  pnr [ARGS...]            fp_pipe placed and routed on ECP5 (pinned yowasp tools), 7-series paths -> hdl-tests/area.md (hdl-tests/pnr ARGS); not for CI
   install [TOOL...|--list] installs the tools (default: all; a recipe's name stands for its tools)
   soak [--factor N] [--fuzz-seconds S]  the workspace tests with N x every proptest's cases (default 10), then each fuzz target for S s (default 600); not for CI
 
@@ -40,6 +41,7 @@ const FUZZ_TOOLS: &[&str] = &["cargo-fuzz"];
 const COST_TOOLS: &[&str] =
     &["valgrind", TARGETS[0], TARGETS[1], "llvm-tools", "qemu-system-arm", "qemu-system-riscv32", "python3"];
 const AREA_TOOLS: &[&str] = &["yosys", "python3"];
+const PNR_TOOLS: &[&str] = &["yosys", "python3", "yowasp"];
 
 /// The tools of a recipe, for `cargo xtask install RECIPE`.
 fn recipe_tools(recipe: &str) -> Option<Vec<&'static str>> {
@@ -52,6 +54,7 @@ fn recipe_tools(recipe: &str) -> Option<Vec<&'static str>> {
         "costs" | "intmath-costs" => &[COST_TOOLS],
         "mixed-costs" => &[&["valgrind"]],
         "area" => &[AREA_TOOLS],
+        "pnr" => &[PNR_TOOLS],
         _ => return None,
     };
     Some(tools::in_order(&tools.concat()))
@@ -90,6 +93,10 @@ fn main() -> ExitCode {
         }),
         "area" => {
             run.suite("area", AREA_TOOLS, script("hdl-tests/area", &rest));
+            Ok(())
+        }
+        "pnr" => {
+            run.suite("pnr", PNR_TOOLS, script("hdl-tests/pnr", &rest));
             Ok(())
         }
         "soak" => soak(&mut run, &rest),
