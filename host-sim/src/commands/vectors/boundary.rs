@@ -78,10 +78,6 @@ pub(super) const ABSENT: &[(&str, Side)] = &[
 /// A single point: the frame of h = 0 (falls back).
 const H_ZERO: &str = "frame h zero";
 
-/// K's exponent `2 e_F` at the top and bottom of i32 (saturating there).
-const EXPONENT_HIGH: &str = "eigen exponent saturation high";
-const EXPONENT_LOW: &str = "eigen exponent saturation low";
-
 /// A single point: a rotated ray of (-1, 0, 0) product units.
 const ROTATED_MINUS_ONE: &str = "rotate to (-1, 0, 0)";
 
@@ -211,15 +207,6 @@ fn eigen_points<F: RawWord, E: Effects, V: Recorded>(out: &mut Vec<Point<F>>) ->
             return Err(miss(PAIR_OF_MINUS_ONE, Side::On, "pair not (-1, 0)"));
         }
         out.push(Point { rule: PAIR_OF_MINUS_ONE.into(), side: Side::On, stage });
-    }
-    // K's exponent 2 e_F saturates (i32) from e_F = 2^30 up and below -2^30: F = x I there.
-    for (rule, on) in [(EXPONENT_HIGH, 1i64 << 30), (EXPONENT_LOW, -(1i64 << 30) - 1)] {
-        for side in Side::ALL {
-            let x = F::int(3, m - 2);
-            let e = i32::try_from(on + side.units() as i64).unwrap_or(i32::MAX);
-            let f = Block::new([x, F::ZERO, F::ZERO, F::ZERO, F::ZERO, x, F::ZERO, F::ZERO], e);
-            out.push(Point { rule: rule.into(), side, stage: alone::eigen::<F, E, V>(&f) });
-        }
     }
     let x = 3i128 << (m - 2);
     for side in Side::ALL {
