@@ -2,6 +2,7 @@
 //! of a format's range go through without a panic (overflow checks are on in tests) and
 //! come out flagged or finite.
 
+use footprint_core::mixed::pipeline::{alone, Stage};
 use footprint_core::mixed::{self, Block, Num};
 use footprint_core::{Aperture, Exact, F32Fast, Full, Table, With};
 
@@ -101,4 +102,26 @@ fn extreme_exponents_do_not_overflow() {
     run(1i16 << 12, -(3i16 << 11));
     run(1i32 << 28, -(3i32 << 27));
     run(1i64 << 60, -(3i64 << 59));
+}
+
+/// A nonzero term of exponent i32::MIN is not zero: with K's exponent `2 e_F` saturated at
+/// the bottom, lambda1^2 = (a + c)/2 = 9/16 2^(i32::MIN + 1) came out 0 while the common
+/// exponent took i32::MIN for "no nonzero term" (found by the boundary vectors, against
+/// the RTL).
+#[test]
+fn terms_at_the_lowest_exponent_are_not_zero() {
+    let x = 3 << 28; // 3/4 @30
+    let f = Block::new([x, 0, 0, 0, 0, x, 0, 0], -(1 << 30) - 1);
+    let Stage::Eigen { eigen, .. } = alone::eigen::<i32, Full, Table<10>>(&f) else { unreachable!() };
+    assert_eq!(eigen.lambda1_sq, Block::new([9 << 26], i32::MIN + 1));
+    assert_eq!(eigen.lambda2_sq, eigen.lambda1_sq);
+}
+
+/// The face's `-e` of a ray at exponent i32::MIN saturates to i32::MAX (a plain negation
+/// overflows: a panic here, overflow checks being on, and i32::MIN in the RTL).
+#[test]
+fn negated_lowest_exponent_saturates() {
+    let ray = Block::new([3 << 28, 3 << 27, 0], i32::MIN);
+    let Stage::Face { sample, .. } = alone::face::<i32>(&ray) else { unreachable!() };
+    assert_eq!(sample.inv_e, i32::MAX);
 }

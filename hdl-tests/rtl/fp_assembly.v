@@ -95,7 +95,7 @@ module fp_assembly #(parameter WB = 32) (
         input [31:0] t_e;
         reg [A-1:0] x;
         begin
-            x = pow2(t_a, t_e + P - TF);
+            x = pow2(t_a, e_add(t_e, P - TF));
             if (t_a == 0) plain = 0;
             else if ($signed(wide_lead(t_a, t_e)) >= 5) plain = {1'b1, saturated(t_a[A-1])};
             else plain = {1'b0, narrow(x)};

@@ -112,7 +112,7 @@ module fp_eigen #(parameter WB = 32, BUMP = 1, T = 10) (
     endgenerate
     wire [MINORS*WB-1:0] mn;
     wire [31:0] mn_e;
-    mx_normalise #(.WB(WB), .N(MINORS), .FRAC(2 * M)) mn_norm (.a(minors), .e(f_e << 1), .m(mn), .m_e(mn_e));
+    mx_normalise #(.WB(WB), .N(MINORS), .FRAC(2 * M)) mn_norm (.a(minors), .e(ke), .m(mn), .m_e(mn_e));
     reg [A-1:0] mn_sq;
     always @* begin
         mn_sq = 0;
@@ -124,7 +124,7 @@ module fp_eigen #(parameter WB = 32, BUMP = 1, T = 10) (
     wire [WB-1:0] ratio_m;
     wire [31:0] ratio_e;
     mx_normalise #(.WB(WB), .N(1), .FRAC(M)) ratio_norm (.a(widen(quot(widen(det_m) << M, l1sq_m))),
-                                                        .e(e_add(det_e, -l1sq_e)), .m(ratio_m), .m_e(ratio_e));
+                                                        .e(e_sub(det_e, l1sq_e)), .m(ratio_m), .m_e(ratio_e));
     wire [WB-1:0] pos_m = ratio_m[WB-1] ? {WB{1'b0}} : ratio_m;
     wire [31:0] pos_e = ratio_m[WB-1] ? 32'd0 : ratio_e;
     wire above = real_cmp(pos_m, pos_e, l1sq_m, l1sq_e) == 2'b10;

@@ -18,7 +18,7 @@ module fp_face #(parameter WB = 32) (
     wire [WB-1:0] r_major = at3(ray_m, major);
     assign face = {major, r_major[WB-1]};
     assign inv = quot(widen(int_word(1, M)) << (M - 1), narrow(largest));
-    assign inv_e = -ray_e;
+    assign inv_e = e_sub(0, ray_e);
     // word(s r_axis inv, 2M-1, M).
     function [WB-1:0] coord;
         input [3*WB-1:0] r;

@@ -14,7 +14,7 @@ module fp_reflect #(parameter WB = 32) (
     `include "mx_functions.vh"
     assign nn = dot_word(n_m, n_m);
     assign vn = dot_word(v_m, n_m);
-    mx_normalise #(.WB(WB), .N(3), .FRAC(TF)) ray (.a(mirror(v_m, nn, n_m, vn)), .e(n_e << 1), .m(ray_m),
+    mx_normalise #(.WB(WB), .N(3), .FRAC(TF)) ray (.a(mirror(v_m, nn, n_m, vn)), .e(e_add(n_e, n_e)), .m(ray_m),
                                                    .m_e(ray_e));
     assign flags = {6'b0, !vn[WB-1], 2'b0};  // backfacing
 endmodule

@@ -30,6 +30,11 @@ pub trait Exponent: Copy + PartialEq + Debug + Send + Sync + 'static {
     fn add(self, other: Self) -> Self {
         self.plus(other.get())
     }
+    /// `self - other`, saturating (`-other` would not fit for `other = i32::MIN`).
+    #[inline(always)]
+    fn minus(self, other: Self) -> Self {
+        Self::new(self.get().saturating_sub(other.get()))
+    }
 }
 
 impl Exponent for i32 {

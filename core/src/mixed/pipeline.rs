@@ -416,7 +416,7 @@ fn select_face<F: Num>(r: &Block<F, 3>, flags: &mut Flags) -> FaceSample<F> {
     let one = F::widen(F::int(1, m));
     let [inv] = quotients([one], m, F::narrow(largest), m, m - 1);
     let coord = |axis: usize, sign: i8| word::<F>(signed::<F>(F::mul(r.at(axis), inv), sign), 2 * m - 1, m);
-    FaceSample { face, uv: [coord(s_axis, s_sign), coord(t_axis, t_sign)], inv, inv_e: F::Exp::new(-r.e.get()) }
+    FaceSample { face, uv: [coord(s_axis, s_sign), coord(t_axis, t_sign)], inv, inv_e: F::Exp::ZERO.minus(r.e) }
 }
 
 /// `J0 x` (eq. 6 without `1/|r_m|`) of mantissas x: row u `s_i x_i - sgn(r_m) u x_m`,
@@ -569,7 +569,7 @@ fn eigen<F: Num, E: Effects, V: Eigenvectors>(f: &Block<F, 8>, flags: &mut Flags
     } else {
         // det / lambda1^2 for mantissas in [1/2, 1): in (1/2, 2) @M.
         let [ratio] = quotients([F::widen(det.v())], m, lambda1_sq.v(), m, m);
-        let ratio = Block { m: [ratio], e: det.e.plus(-lambda1_sq.e.get()) }.halved_below_one();
+        let ratio = Block { m: [ratio], e: det.e.minus(lambda1_sq.e) }.halved_below_one();
         // (Floats: a sum of squares over a positive value, never negative.)
         let ratio = if F::Exp::CARRIED && ratio.v() < F::ZERO { Real::ZERO } else { ratio };
         if wide::cmp_reals(&ratio, &lambda1_sq) == Ordering::Greater {
@@ -1000,6 +1000,13 @@ pub mod alone {
     /// [`rotate`] of a ray.
     pub fn rotate<F: Num>(a: &[[F; 3]; 3], x: &Block<F, 3>) -> Stage<F> {
         Stage::Rotate { a: *a, x: *x, y: super::rotate(a, x) }
+    }
+
+    /// Step 3, [`reflect`] of v's mantissas about n.
+    pub fn reflect<F: Num>(v: &[F; 3], n: &Block<F, 3>) -> Stage<F> {
+        let mut flags = Flags::NONE;
+        let reflection = super::reflect(v, n, &mut flags);
+        Stage::Reflect { v: *v, n: *n, reflection, flags }
     }
 
     /// Step 5, [`select_face`] of a ray.

@@ -191,12 +191,8 @@ impl<F: Num> Wide<F> {
 /// The largest exponent among the nonzero terms (0 if all are zero).
 #[inline(always)]
 fn common_exp<F: Num>(terms: &[Wide<F>]) -> i32 {
-    let top = terms.iter().fold(i32::MIN, |m, t| if t.is_zero() { m } else { m.max(t.e.get()) });
-    if top == i32::MIN {
-        0
-    } else {
-        top
-    }
+    // (Not a fold from i32::MIN: a nonzero term may have exponent i32::MIN itself.)
+    terms.iter().filter(|t| !t.is_zero()).map(|t| t.e.get()).max().unwrap_or(0)
 }
 
 /// `t`'s accumulator at exponent `exp >= t.e` (floor shift; floats: the value).

@@ -15,7 +15,7 @@ use crate::numeric::fragment::FragmentF64;
 use footprint_core::mixed::pipeline::{alone, Stage};
 use footprint_core::mixed::wide::{self, m_frac};
 use footprint_core::mixed::{Block, Num, Real};
-use footprint_core::{Effects, Flags};
+use footprint_core::{Effects, Exponent, Flags};
 use glam::DVec3;
 
 /// Where a point lies against its rule's threshold: one unit below it, exactly on it, one
@@ -71,12 +71,24 @@ pub(super) const ABSENT: &[(&str, Side)] = &[
     (PAIR_OF_MINUS_ONE, Side::Above),
     (H_ZERO, Side::Below),
     (H_ZERO, Side::Above),
+    (FACE_EXPONENT, Side::Below),
     (ROTATED_MINUS_ONE, Side::Below),
     (ROTATED_MINUS_ONE, Side::Above),
 ];
 
 /// A single point: the frame of h = 0 (falls back).
 const H_ZERO: &str = "frame h zero";
+
+/// K's exponent `2 e_F` at the top and bottom of i32 (saturating there).
+const EXPONENT_HIGH: &str = "eigen exponent saturation high";
+const EXPONENT_LOW: &str = "eigen exponent saturation low";
+
+/// The ray's exponent `2 e_n` at the top of i32 (saturating there).
+const REFLECT_EXPONENT: &str = "reflect exponent saturation";
+
+/// The face's `-e` of a ray of exponent i32::MIN (saturating to i32::MAX); nothing lies
+/// below it.
+const FACE_EXPONENT: &str = "face exponent negation";
 
 /// A single point: a rotated ray of (-1, 0, 0) product units.
 const ROTATED_MINUS_ONE: &str = "rotate to (-1, 0, 0)";
@@ -114,6 +126,7 @@ pub(super) fn points<F: RawWord, E: Effects, V: Recorded>() -> Result<Vec<Point<
     let mut out = Vec::new();
     eigen_points::<F, E, V>(&mut out)?;
     face_points::<F>(&mut out)?;
+    exponent_points::<F>(&mut out)?;
     assembly_points::<F>(&mut out)?;
     if E::BUMP {
         frame_points::<F>(&mut out)?;
@@ -208,6 +221,14 @@ fn eigen_points<F: RawWord, E: Effects, V: Recorded>(out: &mut Vec<Point<F>>) ->
         }
         out.push(Point { rule: PAIR_OF_MINUS_ONE.into(), side: Side::On, stage });
     }
+    // K's exponent 2 e_F saturates (i32) from e_F = 2^30 up and below -2^30: F = x I there.
+    for (rule, on) in [(EXPONENT_HIGH, 1 << 30), (EXPONENT_LOW, -(1 << 30) - 1)] {
+        for (side, e) in exponent_sides(on) {
+            let x = F::int(3, m - 2);
+            let f = Block::new([x, F::ZERO, F::ZERO, F::ZERO, F::ZERO, x, F::ZERO, F::ZERO], e);
+            out.push(Point { rule: rule.into(), side, stage: alone::eigen::<F, E, V>(&f) });
+        }
+    }
     let x = 3i128 << (m - 2);
     for side in Side::ALL {
         let stage = run([x, 0], [0, x + side.units()])?;
@@ -216,6 +237,32 @@ fn eigen_points<F: RawWord, E: Effects, V: Recorded>(out: &mut Vec<Point<F>>) ->
             return Err(miss("eigen isotropic", side, "isotropic flag"));
         }
         out.push(Point { rule: "eigen isotropic".into(), side, stage });
+    }
+    Ok(())
+}
+
+/// The exponents one unit either side of `on` (and `on`), those that fit an i32.
+fn exponent_sides(on: i64) -> impl Iterator<Item = (Side, i32)> {
+    Side::ALL.into_iter().filter_map(move |side| Some((side, i32::try_from(on + side.units() as i64).ok()?)))
+}
+
+/// Exponent saturation outside eigen: the reflected ray's `2 e_n` from e_n = 2^30 up, and
+/// the face's `-e` of a ray at i32::MIN. (Where the two sides of an exponent operation
+/// differ, `wrapping` and `saturating` part: the RTL's `<< 1` and unary minus did.)
+fn exponent_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsError> {
+    let m = m_frac::<F>();
+    let (x, z) = (F::int(3, m - 2), F::ZERO);
+    for (side, e) in exponent_sides(1 << 30) {
+        let stage = alone::reflect(&[x, z, F::int(-3, m - 2)], &Block::new([z, z, x], e));
+        out.push(Point { rule: REFLECT_EXPONENT.into(), side, stage });
+    }
+    for (side, e) in exponent_sides(i32::MIN.into()) {
+        let stage = alone::face(&Block::new([x, F::int(3, m - 3), z], e));
+        // -(i32::MIN + 1) is i32::MAX exactly, -i32::MIN saturates to it.
+        if !matches!(stage, Stage::Face { sample, .. } if sample.inv_e.get() == i32::MAX) {
+            return Err(miss(FACE_EXPONENT, side, "-e not saturated to i32::MAX"));
+        }
+        out.push(Point { rule: FACE_EXPONENT.into(), side, stage });
     }
     Ok(())
 }
