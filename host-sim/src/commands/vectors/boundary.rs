@@ -389,32 +389,27 @@ fn assembly_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsErr
     // L = axis 2^(fs - 1): an axis 3/4 2^-7 is 3 texels.
     let minor = (three_quarters, -7);
     let mut push = |rule: String, side: Side, stage: Stage<F>| out.push(Point { rule, side, stage });
-    for k in 0..=16u32 {
-        let rule = format!("assembly N 2^{k}");
-        // Below 2^0 the minor axis would exceed the major (eq. 20 keeps lambda2 <= lambda1).
-        for side in Side::ALL.into_iter().filter(|s| k > 0 || *s != Side::Below) {
-            // The ratio rises as the minor axis falls.
-            let l2 = step(m, minor, side.opposite());
-            let stage = run((three_quarters, -7 + k as i32), l2, up, 16)?;
-            let want = if side == Side::Above { k + 1 } else { k };
-            if out_of(&stage).0 != want.min(16) {
-                return Err(miss(&rule, side, &format!("log2 N {}, not {want}", out_of(&stage).0)));
+    // N = 2^k exactly and one unit either side, two ways: the minor axis moved (3 texels,
+    // the major 3 2^k; the ratio rises as the minor axis falls), and the major axis moved
+    // (2^k texels, an axis 1/2 2^(k + 2 - fs)) with the minor one under one texel (3/4
+    // texel: clamped to one).
+    let minor_moved = |k: u32, side: Side| ((three_quarters, -7 + k as i32), step(m, minor, side.opposite()));
+    let major_moved =
+        |k: u32, side: Side| (step(m, (half, k as i32 + 2 - fs as i32), side), (three_quarters, 1 - fs as i32));
+    type Axes<'a> = &'a dyn Fn(u32, Side) -> ((i128, i32), (i128, i32));
+    for (suffix, axes) in [("", &minor_moved as Axes<'_>), (", minor under one texel", &major_moved)] {
+        for k in 0..=16u32 {
+            let rule = format!("assembly N 2^{k}{suffix}");
+            // Below 2^0 the minor axis would exceed the major (eq. 20 keeps lambda2 <= lambda1).
+            for side in Side::ALL.into_iter().filter(|s| k > 0 || *s != Side::Below) {
+                let (l1, l2) = axes(k, side);
+                let stage = run(l1, l2, up, 16)?;
+                let want = if side == Side::Above { k + 1 } else { k };
+                if out_of(&stage).0 != want.min(16) {
+                    return Err(miss(&rule, side, &format!("log2 N {}, not {want}", out_of(&stage).0)));
+                }
+                push(rule.clone(), side, stage);
             }
-            push(rule.clone(), side, stage);
-        }
-    }
-    // The same with the minor axis under one texel (3/4 texel: clamped to one) and the major
-    // one a power of two 2^k texels exactly (an axis 1/2 2^(k + 2 - fs)) or one unit off.
-    for k in 0..=16u32 {
-        let rule = format!("assembly N 2^{k}, minor under one texel");
-        for side in Side::ALL.into_iter().filter(|s| k > 0 || *s != Side::Below) {
-            let l1 = step(m, (half, k as i32 + 2 - fs as i32), side);
-            let stage = run(l1, (three_quarters, 1 - fs as i32), up, 16)?;
-            let want = if side == Side::Above { k + 1 } else { k };
-            if out_of(&stage).0 != want.min(16) {
-                return Err(miss(&rule, side, &format!("log2 N {}, not {want}", out_of(&stage).0)));
-            }
-            push(rule.clone(), side, stage);
         }
     }
     for aniso in 0..=15u32 {
@@ -520,6 +515,35 @@ fn frame_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsError>
     // h = 0: the cross product and the bound both zero (the compare's equal case).
     let n = [F::int(3, m - 2), F::ZERO, F::ZERO];
     out.push(Point { rule: H_ZERO.into(), side: Side::On, stage: alone::frame(&n, &[F::ZERO; 3]) });
+    // The fallback's axis, n's smallest |component| with ties x over y over z: the tied
+    // components 3/8, the others 3/4, the last tied one moved by the side's unit (below: it
+    // alone is smallest; on and above: the first tied one wins), in all eight octants; h = 0.
+    // The axis is the component of e1 = unit(axis x n) that is zero.
+    for (tie, tied) in TIES {
+        let rule = format!("frame fallback axis {}", tie.trim_start_matches("face "));
+        let first = tied.iter().position(|t| *t).unwrap_or(0);
+        let last = tied.iter().rposition(|t| *t).unwrap_or(2);
+        for side in Side::ALL {
+            for signs in 0..8 {
+                let mut n = [0i128; 3];
+                for (i, c) in n.iter_mut().enumerate() {
+                    let base = if tied[i] { 3i128 << (m - 3) } else { 3i128 << (m - 2) };
+                    let moved = if i == last { base + side.units() } else { base };
+                    *c = if signs & (1 << i) != 0 { -moved } else { moved };
+                }
+                let stage = alone::frame(&[word(n[0])?, word(n[1])?, word(n[2])?], &[F::ZERO; 3]);
+                let want = if side == Side::Below { last } else { first };
+                let axis = match &stage {
+                    Stage::Frame { frame, .. } => frame.e1.iter().position(|c| *c == F::ZERO),
+                    _ => None,
+                };
+                if axis != Some(want) {
+                    return Err(miss(&rule, side, &format!("fallback axis {axis:?}, not {want}")));
+                }
+                out.push(Point { rule: rule.clone(), side, stage });
+            }
+        }
+    }
     Ok(())
 }
 
