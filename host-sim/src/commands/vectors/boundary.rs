@@ -62,19 +62,49 @@ impl Side {
 /// The sides some rules lack: no input makes the frame fallback's two sides equal, nor the
 /// lod clamp's first clamped axis and the one below (their points are the adjacent inputs
 /// that straddle the threshold); below N = 2^0 the minor axis would exceed the major.
-pub(super) const ABSENT: &[(&str, Side)] = &[
+const ABSENT: &[(&str, Side)] = &[
     ("frame fallback", Side::On),
     ("assembly lod clamp first", Side::On),
     ("assembly N 2^0", Side::Below),
     ("assembly N 2^0, minor under one texel", Side::Below),
-    (PAIR_OF_MINUS_ONE, Side::Below),
-    (PAIR_OF_MINUS_ONE, Side::Above),
-    (H_ZERO, Side::Below),
-    (H_ZERO, Side::Above),
     (FACE_EXPONENT, Side::Below),
-    (ROTATED_MINUS_ONE, Side::Below),
-    (ROTATED_MINUS_ONE, Side::Above),
 ];
+
+/// The rules that are single points, on their case alone (a zero block, an extreme
+/// exponent): no input lies one unit either side of them.
+const SINGLE: &[&str] = &[
+    PAIR_OF_MINUS_ONE,
+    H_ZERO,
+    ROTATED_MINUS_ONE,
+    F_ZERO,
+    RAY_ZERO,
+    MINOR_ZERO,
+    AXES_ZERO,
+    ASSEMBLY_EXPONENT_HIGH,
+    ASSEMBLY_EXPONENT_LOW,
+];
+
+/// Whether `rule` has no point on `side` by construction ([`ABSENT`], [`SINGLE`]).
+pub(super) fn absent(rule: &str, side: Side) -> bool {
+    ABSENT.contains(&(rule, side)) || (side != Side::On && SINGLE.contains(&rule))
+}
+
+/// F = 0 (rho and the roughness zero): lambda1^2 = 0, so lambda2^2 = 0 (eq. 20 divides by it).
+const F_ZERO: &str = "eigen F zero";
+
+/// A zero ray (v = 0): the face's divisor, its largest |component|, is 0.
+const RAY_ZERO: &str = "face zero ray";
+
+/// lambda2^2 = 0 (F of rank one): L2 clamped to one texel from zero.
+const MINOR_ZERO: &str = "assembly minor zero";
+
+/// lambda1^2 = lambda2^2 = 0: both axes clamped to one texel from zero.
+const AXES_ZERO: &str = "assembly axes zero";
+
+/// Eigenvalues at K's saturated exponents (what eigen gives for e_F at +-2^30): lambda1^2
+/// at i32::MAX over lambda2^2 at 0, and both at i32::MIN.
+const ASSEMBLY_EXPONENT_HIGH: &str = "assembly exponent saturation high";
+const ASSEMBLY_EXPONENT_LOW: &str = "assembly exponent saturation low";
 
 /// A single point: the frame of h = 0 (falls back).
 const H_ZERO: &str = "frame h zero";
@@ -238,6 +268,11 @@ fn eigen_points<F: RawWord, E: Effects, V: Recorded>(out: &mut Vec<Point<F>>) ->
         }
         out.push(Point { rule: "eigen isotropic".into(), side, stage });
     }
+    let stage = alone::eigen::<F, E, V>(&Block::ZERO);
+    if !matches!(stage, Stage::Eigen { eigen, .. } if eigen.lambda1_sq.is_zero() && eigen.lambda2_sq.is_zero()) {
+        return Err(miss(F_ZERO, Side::On, "eigenvalues not zero"));
+    }
+    out.push(Point { rule: F_ZERO.into(), side: Side::On, stage });
     Ok(())
 }
 
@@ -314,6 +349,7 @@ fn face_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsError> 
             }
         }
     }
+    out.push(Point { rule: RAY_ZERO.into(), side: Side::On, stage: alone::face(&Block::ZERO) });
     Ok(())
 }
 
@@ -412,6 +448,20 @@ fn assembly_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsErr
             }
         }
     }
+    // Zero eigenvalues: lambda2^2 alone (F of rank one; at the texel scale of fs = 10 and of
+    // fs = 0, where L1 is under one texel) and both (F = 0).
+    let l1 = square_of::<F>(m, (three_quarters, -7))?;
+    let half_real = Block::new([F::int(1, m - 1)], 0);
+    for (l1sq, fs) in [(l1, fs), (half_real, 0)] {
+        push(MINOR_ZERO.into(), Side::On, alone::assembly(&l1sq, &Real::ZERO, &up, fs, 5));
+    }
+    push(AXES_ZERO.into(), Side::On, alone::assembly(&Real::ZERO, &Real::ZERO, &up, 5, 5));
+    // K's saturated exponents as eigen leaves them: lambda1^2 at i32::MAX over lambda2^2 at
+    // 0 (det and lambda1^2 both saturated), and both at i32::MIN, r1 = (0, -1).
+    let down = [F::ZERO, F::int(-1, m)];
+    let at = |e: i32| Block::new([F::int(1, m - 1)], e);
+    push(ASSEMBLY_EXPONENT_HIGH.into(), Side::On, alone::assembly(&at(i32::MAX), &at(0), &up, 0, 0));
+    push(ASSEMBLY_EXPONENT_LOW.into(), Side::On, alone::assembly(&at(i32::MIN), &at(i32::MIN), &down, 0, 0));
     for aniso in 0..=15u32 {
         let rule = format!("assembly aniso clamp {aniso}");
         for side in Side::ALL {

@@ -216,7 +216,7 @@ fn coverage_gaps(ex: &Export, min: Option<usize>) -> Vec<String> {
     }
     for ((stage, rule), counts) in &ex.boundary {
         for side in Side::ALL {
-            if counts[side as usize] == 0 && !boundary::ABSENT.contains(&(rule.as_str(), side)) {
+            if counts[side as usize] == 0 && !boundary::absent(rule, side) {
                 gaps.push(format!("{stage}: {rule} {} (0)", side.name()));
             }
         }
