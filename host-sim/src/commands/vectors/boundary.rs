@@ -82,6 +82,7 @@ const SINGLE: &[&str] = &[
     AXES_ZERO,
     ASSEMBLY_EXPONENT_HIGH,
     ASSEMBLY_EXPONENT_LOW,
+    LOD_ROUNDING,
 ];
 
 /// Whether `rule` has no point on `side` by construction ([`ABSENT`], [`SINGLE`]).
@@ -100,6 +101,15 @@ const MINOR_ZERO: &str = "assembly minor zero";
 
 /// lambda1^2 = lambda2^2 = 0: both axes clamped to one texel from zero.
 const AXES_ZERO: &str = "assembly axes zero";
+
+/// The lod's log2 just across a rounding of its table (the log2 table's entries rounded to
+/// Q30, then floored to the format's lod point): lambda1^2 = (mantissa, exponent) with
+/// lambda2^2 = 0 at fs = 20, per format. Found by a search over the interpolation (38 of the
+/// 64 segments hold such points at fx32), where no random fragment lands (a window of 2^-18
+/// of a segment); they tell the table's rounding from a floor.
+const LOD_ROUNDING: &str = "assembly lod rounding";
+const LOD_ROUNDING_POINTS: &[(&str, i128, i32)] =
+    &[("fx32", 0x2159_c819, -21), ("fx16", 0x21a6, -21), ("fx16", 0x2183, -21)];
 
 /// Eigenvalues at K's saturated exponents (what eigen gives for e_F at +-2^30): lambda1^2
 /// at i32::MAX over lambda2^2 at 0, and both at i32::MIN.
@@ -462,6 +472,10 @@ fn assembly_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsErr
     let at = |e: i32| Block::new([F::int(1, m - 1)], e);
     push(ASSEMBLY_EXPONENT_HIGH.into(), Side::On, alone::assembly(&at(i32::MAX), &at(0), &up, 0, 0));
     push(ASSEMBLY_EXPONENT_LOW.into(), Side::On, alone::assembly(&at(i32::MIN), &at(i32::MIN), &down, 0, 0));
+    for &(_, mantissa, e) in LOD_ROUNDING_POINTS.iter().filter(|(format, ..)| *format == F::NAME) {
+        let l1sq = Block::new([word(mantissa)?], e);
+        push(LOD_ROUNDING.into(), Side::On, alone::assembly(&l1sq, &Real::ZERO, &up, 20, 0));
+    }
     for aniso in 0..=15u32 {
         let rule = format!("assembly aniso clamp {aniso}");
         for side in Side::ALL {
