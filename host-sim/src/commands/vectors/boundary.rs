@@ -77,12 +77,15 @@ const SINGLE: &[&str] = &[
     H_ZERO,
     ROTATED_MINUS_ONE,
     F_ZERO,
+    F_MINUS_ONE,
+    RANK_ONE,
     RAY_ZERO,
     MINOR_ZERO,
     AXES_ZERO,
     ASSEMBLY_EXPONENT_HIGH,
     ASSEMBLY_EXPONENT_LOW,
     LOD_ROUNDING,
+    APERTURE_ZERO,
 ];
 
 /// Whether `rule` has no point on `side` by construction ([`ABSENT`], [`SINGLE`]).
@@ -92,6 +95,13 @@ pub(super) fn absent(rule: &str, side: Side) -> bool {
 
 /// F = 0 (rho and the roughness zero): lambda1^2 = 0, so lambda2^2 = 0 (eq. 20 divides by it).
 const F_ZERO: &str = "eigen F zero";
+
+/// F of eight -1 mantissas (normalise's one case without a leading bit): with four columns
+/// K's a and c are 4 (2^M)^2 = 2^(A-2), an accumulator whose top two bits differ.
+const F_MINUS_ONE: &str = "eigen F of -1";
+
+/// F of rank one (equal rows): every minor of F is zero, so det K and lambda2^2 are 0.
+const RANK_ONE: &str = "eigen rank one";
 
 /// A zero ray (v = 0): the face's divisor, its largest |component|, is 0.
 const RAY_ZERO: &str = "face zero ray";
@@ -111,8 +121,15 @@ const LOD_ROUNDING: &str = "assembly lod rounding";
 const LOD_ROUNDING_POINTS: &[(&str, i128, i32)] =
     &[("fx32", 0x2159_c819, -21), ("fx16", 0x21a6, -21), ("fx16", 0x2183, -21)];
 
+/// A whole fragment whose aperture part is zero (dv/dx = dv/dy = 0) and whose curvature
+/// part is not: the derivative's sum of groups with a zero first group, whose exponent
+/// (2 e_n + e_dv, a small v making e_dv large) lies far above the second's (a small dn):
+/// aligned to it, the second group would lose its bits.
+const APERTURE_ZERO: &str = "derivative aperture zero";
+
 /// Eigenvalues at K's saturated exponents (what eigen gives for e_F at +-2^30): lambda1^2
-/// at i32::MAX over lambda2^2 at 0, and both at i32::MIN.
+/// at i32::MAX over lambda2^2 at 0 (at fs 0 without anisotropy, and at fs 10 with 2^4),
+/// and both at i32::MIN.
 const ASSEMBLY_EXPONENT_HIGH: &str = "assembly exponent saturation high";
 const ASSEMBLY_EXPONENT_LOW: &str = "assembly exponent saturation low";
 
@@ -151,6 +168,9 @@ pub(super) struct FragmentPoint {
     pub(super) rule: String,
     pub(super) side: Side,
     pub(super) fragment: FragmentF64,
+    /// The flags the fragment raises on the boundary (the face ties' `FACE_TIE`): a
+    /// construction that misses them is an internal error.
+    pub(super) raises: Flags,
 }
 
 fn word<F: RawWord>(raw: i128) -> Result<F, VectorsError> {
@@ -283,6 +303,15 @@ fn eigen_points<F: RawWord, E: Effects, V: Recorded>(out: &mut Vec<Point<F>>) ->
         return Err(miss(F_ZERO, Side::On, "eigenvalues not zero"));
     }
     out.push(Point { rule: F_ZERO.into(), side: Side::On, stage });
+    let stage = run([x, 0], [x, 0])?;
+    if !matches!(stage, Stage::Eigen { eigen, .. } if eigen.lambda2_sq.is_zero() && !eigen.lambda1_sq.is_zero()) {
+        return Err(miss(RANK_ONE, Side::On, "lambda2^2 not zero"));
+    }
+    out.push(Point { rule: RANK_ONE.into(), side: Side::On, stage });
+    if E::BUMP {
+        let stage = alone::eigen::<F, E, V>(&Block::new([F::int(-1, m); 8], 0));
+        out.push(Point { rule: F_MINUS_ONE.into(), side: Side::On, stage });
+    }
     Ok(())
 }
 
@@ -375,11 +404,23 @@ pub(super) fn face_fragments(m: i32) -> Vec<FragmentPoint> {
                 let mut fragment = FragmentF64::new(DVec3::new(r[0], r[1], -r[2]), DVec3::Z);
                 fragment.dv_dx = DVec3::new(1.0, 0.5, 0.0) / 64.0;
                 fragment.dv_dy = DVec3::new(-0.25, 1.0, 0.0) / 64.0;
-                out.push(FragmentPoint { rule: rule.into(), side, fragment });
+                out.push(FragmentPoint { rule: rule.into(), side, fragment, raises: Flags::FACE_TIE });
             }
         }
     }
     out
+}
+
+/// The whole fragment of [`APERTURE_ZERO`]: v of 2^-30 along (3, 2, -8)/8, n along z,
+/// dv = 0, dn of 2^-30: the groups' exponents 60 apart.
+pub(super) fn aperture_fragments() -> Vec<FragmentPoint> {
+    let tiny = 2f64.powi(-30);
+    let mut fragment = FragmentF64::new(DVec3::new(3.0, 2.0, -8.0) / 8.0 * tiny, DVec3::Z);
+    fragment.dv_dx = DVec3::ZERO;
+    fragment.dv_dy = DVec3::ZERO;
+    fragment.dn_dx = DVec3::X * tiny;
+    fragment.dn_dy = DVec3::Y * tiny;
+    vec![FragmentPoint { rule: APERTURE_ZERO.into(), side: Side::On, fragment, raises: Flags::NONE }]
 }
 
 /// A normalised real (mantissa in [2^(M-1), 2^M), `value = m 2^(e - M)`) one unit of its
@@ -471,6 +512,8 @@ fn assembly_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsErr
     let down = [F::ZERO, F::int(-1, m)];
     let at = |e: i32| Block::new([F::int(1, m - 1)], e);
     push(ASSEMBLY_EXPONENT_HIGH.into(), Side::On, alone::assembly(&at(i32::MAX), &at(0), &up, 0, 0));
+    // With anisotropy allowed, the probe count's exponent difference (about 2^30) decides it.
+    push(ASSEMBLY_EXPONENT_HIGH.into(), Side::On, alone::assembly(&at(i32::MAX), &at(0), &up, 10, 4));
     push(ASSEMBLY_EXPONENT_LOW.into(), Side::On, alone::assembly(&at(i32::MIN), &at(i32::MIN), &down, 0, 0));
     for &(_, mantissa, e) in LOD_ROUNDING_POINTS.iter().filter(|(format, ..)| *format == F::NAME) {
         let l1sq = Block::new([word(mantissa)?], e);

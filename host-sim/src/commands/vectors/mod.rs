@@ -141,6 +141,9 @@ pub fn run(opts: &Options) -> Result<String, VectorsError> {
     let points: Option<Vec<_>> = opts.boundary.then(|| {
         // f64 holds the one-unit moves of fx64's mantissas only up to its own 52 bits.
         let mut points = boundary::face_fragments(opts.format.mantissa_bits().min(50) as i32);
+        if effects.curvature {
+            points.extend(boundary::aperture_fragments());
+        }
         points.iter_mut().for_each(|p| p.fragment = completed(p.fragment, effects));
         points
     });

@@ -202,9 +202,9 @@ fn export_with<F: RawWord, E: Effects, V: Recorded>(
             other => other,
         })?;
         if let Some(p) = point {
-            if p.side == Side::On && !flags.contains(Flags::FACE_TIE) {
+            if p.side == Side::On && !flags.contains(p.raises) {
                 return Err(VectorsError::Internal(format!(
-                    "boundary fragment {} ({}) missed its tie",
+                    "boundary fragment {} ({}) missed its flags",
                     p.rule,
                     p.side.name()
                 )));
