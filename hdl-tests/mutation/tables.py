@@ -65,7 +65,7 @@ def lod_entries(p, **mutant):
 
 def main():
     eigen = {"fp_eigen.v:40:17 sine sum from 1": dict(s0=1), "fp_eigen.v:41:17 cosine sum from 1": dict(c0=1),
-             "fp_eigen.v:27:40 pi + 1 unit": dict(pi=PI_Q62 + 1), "fp_eigen.v:44:29 23 Taylor terms": dict(terms=23),
+             "fp_eigen.v:27:40 pi + 1 unit": dict(pi=PI_Q62 + 1), "fp_eigen.v:27:40 pi - 1 unit": dict(pi=PI_Q62 - 1), "fp_eigen.v:44:29 23 Taylor terms": dict(terms=23),
              "fp_eigen.v:44:29 25 Taylor terms": dict(terms=25)}
     for m in (14, 30, 62):
         base = eigen_words(m)

@@ -76,6 +76,7 @@ const SINGLE: &[&str] = &[
     PAIR_OF_MINUS_ONE,
     H_ZERO,
     ROTATED_MINUS_ONE,
+    ROTATED_ONE,
     F_ZERO,
     F_MINUS_ONE,
     RANK_ONE,
@@ -86,6 +87,7 @@ const SINGLE: &[&str] = &[
     ASSEMBLY_EXPONENT_LOW,
     LOD_ROUNDING,
     APERTURE_ZERO,
+    FRAME_TIE,
 ];
 
 /// Whether `rule` has no point on `side` by construction ([`ABSENT`], [`SINGLE`]).
@@ -133,6 +135,13 @@ const APERTURE_ZERO: &str = "derivative aperture zero";
 const ASSEMBLY_EXPONENT_HIGH: &str = "assembly exponent saturation high";
 const ASSEMBLY_EXPONENT_LOW: &str = "assembly exponent saturation low";
 
+/// The frame fallback's threshold exactly tied in the RTL's words, per format: n = (0, 0,
+/// 2^(M-1)), h = (x, 0, z) raw with |c|^2 2^2k / 8 = 2 |h|^2 |n|^2 2^-20 in the floored dot
+/// words (no real input ties, decision 48; these words do: found by a search over x near
+/// z 2^-10). Not above the threshold: the frame falls back.
+const FRAME_TIE: &str = "frame threshold tie";
+const FRAME_TIE_POINTS: &[(&str, i128, i128)] = &[("fx32", 524_352, 536_936_192), ("fx16", 8, 8192)];
+
 /// A single point: the frame of h = 0 (falls back).
 const H_ZERO: &str = "frame h zero";
 
@@ -147,8 +156,10 @@ const REFLECT_EXPONENT: &str = "reflect exponent saturation";
 /// below it.
 const FACE_EXPONENT: &str = "face exponent negation";
 
-/// A single point: a rotated ray of (-1, 0, 0) product units.
+/// Single points: a rotated ray of (-1, 0, 0) product units, and of (1, 0, 0) (its only
+/// leading bit at bit 0).
 const ROTATED_MINUS_ONE: &str = "rotate to (-1, 0, 0)";
+const ROTATED_ONE: &str = "rotate to (1, 0, 0)";
 
 /// A single point: K one unit of c - a from isotropic, the pair's block all 0 or -1
 /// (normalise's one case without a leading bit).
@@ -200,7 +211,7 @@ pub(super) fn points<F: RawWord, E: Effects, V: Recorded>() -> Result<Vec<Point<
 /// A rotated ray one unit from zero: with x = (x0, x1, 0), x0 and x1 coprime, Bezout's
 /// (a00, a01) give `a00 x0 + a01 x1 = -1` exactly, so y = A x is (-1, 0, 0) in raw units of
 /// the product, the block whose values are all 0 or -1 (normalise's one case without a
-/// leading bit, normalised to a mantissa of -1).
+/// leading bit, normalised to a mantissa of -1); the negated row gives (1, 0, 0).
 fn rotate_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsError> {
     let m = m_frac::<F>();
     let x0 = 3i128 << (m - 2);
@@ -210,13 +221,15 @@ fn rotate_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsError
         return Err(miss(ROTATED_MINUS_ONE, Side::On, "x0 and x1 not coprime"));
     }
     let z = F::ZERO;
-    let a = [[word::<F>(-p)?, word(-q)?, z], [z; 3], [z; 3]];
     let x = Block::new([word::<F>(x0)?, word(x1)?, z], 0);
-    let stage = alone::rotate(&a, &x);
-    if !matches!(stage, Stage::Rotate { y, .. } if y.m[0] < F::ZERO && y.m[1] == F::ZERO) {
-        return Err(miss(ROTATED_MINUS_ONE, Side::On, "y not (-1, 0, 0)"));
+    for (rule, sign) in [(ROTATED_MINUS_ONE, -1), (ROTATED_ONE, 1)] {
+        let a = [[word::<F>(sign * p)?, word(sign * q)?, z], [z; 3], [z; 3]];
+        let stage = alone::rotate(&a, &x);
+        if !matches!(stage, Stage::Rotate { y, .. } if (y.m[0] > F::ZERO) == (sign > 0) && y.m[1] == F::ZERO) {
+            return Err(miss(rule, Side::On, "y not (+-1, 0, 0)"));
+        }
+        out.push(Point { rule: rule.into(), side: Side::On, stage });
     }
-    out.push(Point { rule: ROTATED_MINUS_ONE.into(), side: Side::On, stage });
     Ok(())
 }
 
@@ -571,6 +584,17 @@ fn assembly_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsErr
     for (side, r) in [(Side::Below, lo), (Side::Above, hi)] {
         push("assembly lod clamp first".into(), side, run((r, 2), (r, 2), up, 0)?);
     }
+    // The lod clamp's exponent test `le > fs + 1` at the largest face, fs = 30 (INTERFACE.md):
+    // equal axes 1/2 2^e give L = 1/2 2^le texels, le = e + 29 (on: le = 31, lod 30; above:
+    // le = 32, clamped without the log2, whose integer part 32 2^P no longer fits a word).
+    for (side, e) in [(Side::Below, 1), (Side::On, 2), (Side::Above, 3)] {
+        let l = square_of::<F>(m, (half, e))?;
+        let stage = alone::assembly(&l, &l, &up, 30, 0);
+        if out_of(&stage).2.contains(Flags::LOD_CLAMPED) != (side == Side::Above) {
+            return Err(miss("assembly lod clamp exponent", side, "lod_clamped flag"));
+        }
+        push("assembly lod clamp exponent".into(), side, stage);
+    }
     // The step (lambda1 / N) r1 saturates at 32 (N = 1: equal axes), in each axis direction.
     let one = F::int(1, m);
     let minus_one = F::narrow(F::neg(F::widen(one)));
@@ -618,6 +642,14 @@ fn frame_points<F: RawWord>(out: &mut Vec<Point<F>>) -> Result<(), VectorsError>
         }
         out.push(Point { rule: "frame fallback".into(), side: Side::Below, stage: at(lo)?.0 });
         out.push(Point { rule: "frame fallback".into(), side: Side::Above, stage: at(hi)?.0 });
+    }
+    for &(_, x, z) in FRAME_TIE_POINTS.iter().filter(|(format, ..)| *format == F::NAME) {
+        let n = [F::ZERO, F::ZERO, F::int(1, m - 1)];
+        let stage = alone::frame(&n, &[word(x)?, F::ZERO, word(z)?]);
+        if !matches!(stage, Stage::Frame { flags, .. } if flags.contains(Flags::FRAME_FALLBACK)) {
+            return Err(miss(FRAME_TIE, Side::On, "no fallback"));
+        }
+        out.push(Point { rule: FRAME_TIE.into(), side: Side::On, stage });
     }
     // h = 0: the cross product and the bound both zero (the compare's equal case).
     let n = [F::int(3, m - 2), F::ZERO, F::ZERO];
