@@ -59,9 +59,10 @@ impl Side {
     }
 }
 
-/// The sides some rules lack: no input makes the frame fallback's two sides equal, nor the
-/// lod clamp's first clamped axis and the one below (their points are the adjacent inputs
-/// that straddle the threshold); below N = 2^0 the minor axis would exceed the major.
+/// The sides some rules lack: the frame fallback's bisection and the lod clamp's first
+/// clamped axis give the adjacent inputs that straddle their thresholds (the fallback's
+/// exact tie in the RTL's words is the single point [`FRAME_TIE`]); below N = 2^0 the
+/// minor axis would exceed the major.
 const ABSENT: &[(&str, Side)] = &[
     ("frame fallback", Side::On),
     ("assembly lod clamp first", Side::On),
