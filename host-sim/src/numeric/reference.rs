@@ -245,20 +245,53 @@ pub fn scaled(frag: &FragmentF64) -> FragmentF64 {
     scaled
 }
 
-/// [`footprint`] of a fragment whose groups are already scaled.
-fn unscaled_footprint(frag: &FragmentF64) -> FootprintF64 {
+/// Steps 1-3 and the face of section 1: what a fragment's centre ray needs, without K.
+#[derive(Clone, Copy, Debug)]
+pub struct Centre {
+    /// The surface of steps 1-2.
+    pub surface: Surface,
+    /// The reflected ray of eq. 4, rotated by A when the fragment has a rotation.
+    pub ray: DVec3,
+    /// Its face code.
+    pub face: u8,
+    /// Its face coordinates.
+    pub uv: [f64; 2],
+    /// The flags these steps raise: frame_fallback, backfacing, face_tie.
+    pub flags: Flags,
+}
+
+/// [`Centre`] of a fragment (groups scaled as [`footprint`] scales them); None where the
+/// fragment is degenerate (2b: n_I = 0 or v_r = 0).
+pub fn centre(frag: &FragmentF64) -> Option<Centre> {
+    scaled_centre(&scaled(frag))
+}
+
+/// [`centre`] of a fragment whose groups are already scaled.
+fn scaled_centre(frag: &FragmentF64) -> Option<Centre> {
     let mut flags = Flags::NONE;
     if frag.n.length() == 0.0 {
-        return degenerate(frag.face_size);
+        return None;
     }
-    let Surface { n, bump_columns: w, rough, frame_fallback } = surface(frag);
-    flags.raise_if(frame_fallback, Flags::FRAME_FALLBACK);
-    let v = frag.v;
-    let mut r = reflect(v, n);
+    let surface = surface(frag);
+    flags.raise_if(surface.frame_fallback, Flags::FRAME_FALLBACK);
+    let r = reflect(frag.v, surface.n);
     if r == DVec3::ZERO {
-        return degenerate(frag.face_size);
+        return None;
     }
-    flags.raise_if(v.dot(n) >= 0.0, Flags::BACKFACING);
+    flags.raise_if(frag.v.dot(surface.n) >= 0.0, Flags::BACKFACING);
+    let ray = frag.rotation.map_or(r, |a| a * r);
+    let (face, uv, tie) = select_face(ray);
+    flags.raise_if(tie, Flags::FACE_TIE);
+    Some(Centre { surface, ray, face, uv, flags })
+}
+
+/// [`footprint`] of a fragment whose groups are already scaled.
+fn unscaled_footprint(frag: &FragmentF64) -> FootprintF64 {
+    let Some(Centre { surface: Surface { n, bump_columns: w, rough, .. }, ray, face, uv, flags }) = scaled_centre(frag)
+    else {
+        return degenerate(frag.face_size);
+    };
+    let v = frag.v;
     let mut cols = [
         reflected_derivative(v, n, frag.dv_dx, frag.dn_dx),
         reflected_derivative(v, n, frag.dv_dy, frag.dn_dy),
@@ -266,18 +299,30 @@ fn unscaled_footprint(frag: &FragmentF64) -> FootprintF64 {
         bump_derivative(v, n, w[1]),
     ];
     if let Some(a) = frag.rotation {
-        r = a * r;
         cols = cols.map(|c| a * c);
     }
-    let (face, uv, tie) = select_face(r);
-    flags.raise_if(tie, Flags::FACE_TIE);
-    let [ju, jv] = face_jacobian(r, face);
+    let [ju, jv] = face_jacobian(ray, face);
     let [d0, d1, m0, m1] = cols.map(|c| DVec2::new(ju.dot(c), jv.dot(c)));
     let (k, det) = covariance(DMat2::from_cols(d0, d1), DMat2::from_cols(m0, m1), rough, frag.pixel_radius);
+    shaped(face, uv, k, det, frag.face_size, frag.max_aniso, flags)
+}
+
+/// Steps 9-10 (exact eigenvectors) of K = (a, b, c) with determinant `det`: the footprint
+/// centred at `uv` on `face`, with `flags` and those the two steps raise.
+pub fn shaped(
+    face: u8,
+    uv: [f64; 2],
+    k: [f64; 3],
+    det: f64,
+    face_size: u32,
+    max_aniso: u32,
+    flags: Flags,
+) -> FootprintF64 {
+    let mut flags = flags;
     let (l1, l2, major, isotropic) = eigen(k, det);
     flags.raise_if(isotropic, Flags::ISOTROPIC);
     let axes = [l1.sqrt(), l2.sqrt()];
-    let (probes, lod, aniso_clamped, lod_clamped) = assemble(axes[0], axes[1], frag.face_size, frag.max_aniso);
+    let (probes, lod, aniso_clamped, lod_clamped) = assemble(axes[0], axes[1], face_size, max_aniso);
     flags.raise_if(aniso_clamped, Flags::ANISO_CLAMPED);
     flags.raise_if(lod_clamped, Flags::LOD_CLAMPED);
     FootprintF64 { face, uv, k, axes, major, probes, lod, flags: flags.0 }
