@@ -4,14 +4,14 @@
 
 use crate::imaging::Image;
 use crate::numeric::formats::{self, Format, TableMode};
-use crate::numeric::fragment::FootprintF64;
+use crate::numeric::fragment::{FootprintF64, FragmentF64};
 use crate::numeric::reference;
 use crate::scene::cubeface::face_uv;
 use crate::scene::hit::Hit;
 use crate::scene::shading;
 use crate::scene::shapes::intersect;
 use crate::scene::world::{Params, World};
-use footprint_core::Face;
+use footprint_core::{Face, Flags};
 use glam::DVec3;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -54,7 +54,26 @@ pub enum Method {
     Supersample(u32),
 }
 
+/// Where a Schilling method's footprint comes from and how it is probed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Schilling {
+    /// The core in a format and table, or (None) the f64 reference.
+    core: Option<(Format, TableMode)>,
+    /// Decision 51's elliptical probes instead of the paper's rule.
+    elliptical: bool,
+}
+
 impl Method {
+    /// The footprint source of Schilling's methods (None for the others).
+    fn schilling(self) -> Option<Schilling> {
+        match self {
+            Method::Reference => Some(Schilling { core: None, elliptical: false }),
+            Method::Core(f, t) => Some(Schilling { core: Some((f, t)), elliptical: false }),
+            Method::Elliptical(f, t) => Some(Schilling { core: Some((f, t)), elliptical: true }),
+            Method::Point | Method::Gpu | Method::Supersample(_) => None,
+        }
+    }
+
     /// Name in file names and reports.
     pub fn name(&self) -> String {
         match self {
@@ -242,24 +261,22 @@ pub fn render(world: &World, method: Method, params: &Params, frames: u32) -> Fr
     if let Method::Supersample(spp) = method {
         return render_supersampled(world, spp, GROUND_TRUTH_SEED, frames);
     }
-    let (w, h) = (world.camera.width, world.camera.height);
-    let (outs, seconds): (Vec<PixelOut>, f64) = timed(frames, || match method {
-        Method::Point => per_pixel(world, |x, y| point_sample(world, x, y)),
-        Method::Gpu => gpu_frame(world),
-        Method::Reference => per_pixel(world, |x, y| footprint_pixel(world, x, y, params, None, false)),
-        Method::Core(format, table) => {
-            per_pixel(world, |x, y| footprint_pixel(world, x, y, params, Some((format, table)), false))
-        }
-        Method::Elliptical(format, table) => {
-            per_pixel(world, |x, y| footprint_pixel(world, x, y, params, Some((format, table)), true))
-        }
-        Method::Supersample(_) => unreachable!("rendered above"),
+    let (outs, seconds): (Vec<PixelOut>, f64) = timed(frames, || match (method, method.schilling()) {
+        (_, Some(s)) => per_pixel(world, |x, y| footprint_pixel(world, x, y, params, s)),
+        (Method::Gpu, None) => gpu_frame(world),
+        (Method::Point, None) => per_pixel(world, |x, y| point_sample(world, x, y)),
+        (_, None) => unreachable!("supersampling is rendered above"),
     });
-    let mut image = Image::new(w, h);
+    frame(world, &outs, seconds)
+}
+
+/// The frame of per-pixel outputs (row-major) rendered in `seconds`.
+fn frame(world: &World, outs: &[PixelOut], seconds: f64) -> Frame {
+    let mut image = Image::new(world.camera.width, world.camera.height);
     for (i, o) in outs.iter().enumerate() {
         image.pixels[i] = o.colour;
     }
-    let maps = outs.iter().any(|o| o.map.is_some()).then(|| maps(world, &outs));
+    let maps = outs.iter().any(|o| o.map.is_some()).then(|| maps(world, outs));
     Frame { image, maps, fetches: outs.iter().map(|o| o.fetches).collect(), seconds }
 }
 
@@ -301,27 +318,170 @@ fn maps(world: &World, outs: &[PixelOut]) -> Maps {
 }
 
 /// A Schilling pixel: the footprint from the reference or the core, its probes by the
-/// paper's rule or (`elliptical`) decision 51's.
-fn footprint_pixel(
-    world: &World,
-    x: u32,
-    y: u32,
-    params: &Params,
-    core: Option<(Format, TableMode)>,
-    elliptical: bool,
-) -> PixelOut {
-    let Some((f, _)) = world.fragment(x, y, params) else {
-        return PixelOut::missed();
-    };
-    let fp = match core {
-        None => reference::footprint(&f),
-        Some((format, table)) => formats::evaluate(&f, world.effects, format, table),
-    };
-    if elliptical {
-        return shade_elliptical(world, &fp);
+/// paper's rule or decision 51's.
+fn footprint_pixel(world: &World, x: u32, y: u32, params: &Params, s: Schilling) -> PixelOut {
+    match world.fragment(x, y, params) {
+        Some((f, _)) => shaded(world, &evaluated(world, &f, s), s),
+        None => PixelOut::missed(),
     }
-    let (colour, fetches) = shade(world, &fp);
-    PixelOut { colour, fetches, map: Some(MapPixel::schilling(&fp)) }
+}
+
+/// The footprint of fragment `f` from the source of `s` (one evaluation).
+fn evaluated(world: &World, f: &FragmentF64, s: Schilling) -> FootprintF64 {
+    match s.core {
+        None => reference::footprint(f),
+        Some((format, table)) => formats::evaluate(f, world.effects, format, table),
+    }
+}
+
+/// A footprint's pixel: its probes by the rule of `s`.
+fn shaded(world: &World, fp: &FootprintF64, s: Schilling) -> PixelOut {
+    if s.elliptical {
+        return shade_elliptical(world, fp);
+    }
+    let (colour, fetches) = shade(world, fp);
+    PixelOut { colour, fetches, map: Some(MapPixel::schilling(fp)) }
+}
+
+/// The largest tile of the tile mode, in pixels.
+pub const MAX_TILE: u32 = 256;
+
+/// The flags under which a footprint's K is not comparable with its neighbours' (decision
+/// 60): the defined outputs of saturated, degenerate and div_guard, the substituted frame of
+/// frame_fallback, the tie-broken face of face_tie.
+const INCOMPARABLE: u16 =
+    Flags::SATURATED.0 | Flags::DEGENERATE.0 | Flags::FRAME_FALLBACK.0 | Flags::FACE_TIE.0 | Flags::DIV_GUARD.0;
+
+/// What the tile mode evaluated over a frame (decision 60).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TileCount {
+    /// Pixels that hit the object.
+    pub pixels: usize,
+    /// Footprint evaluations: the tile corners that hit the object plus the fallbacks.
+    pub evaluations: usize,
+    /// Pixels between corners evaluated on their own: a corner of nonzero weight misses the
+    /// object, is flagged incomparable or lies on another face than the pixel's ray.
+    pub fallbacks: usize,
+}
+
+impl TileCount {
+    /// Footprint evaluations per object pixel (1 when every pixel is evaluated).
+    pub fn evaluations_per_pixel(&self) -> f64 {
+        self.evaluations as f64 / self.pixels.max(1) as f64
+    }
+
+    /// The share of object pixels that fell back to their own evaluation.
+    pub fn fallback_share(&self) -> f64 {
+        self.fallbacks as f64 / self.pixels.max(1) as f64
+    }
+}
+
+/// The footprints of the tile corners, pixels (i step, j step) for i < cols and j < rows,
+/// row-major; None where a corner misses the object. The last row and column lie at or
+/// beyond the raster's edge so that every pixel has four corners.
+struct Corners {
+    step: u32,
+    cols: u32,
+    footprints: Vec<Option<FootprintF64>>,
+}
+
+impl Corners {
+    /// Every corner of `world`'s raster for tiles of `step` pixels, evaluated by `s`.
+    fn evaluated(world: &World, params: &Params, s: Schilling, step: u32) -> Corners {
+        let span = |pixels: u32| pixels.saturating_sub(1) / step + 2;
+        let (cols, rows) = (span(world.camera.width), span(world.camera.height));
+        let footprints = (0..cols * rows)
+            .into_par_iter()
+            .map(|i| world.fragment(i % cols * step, i / cols * step, params).map(|(f, _)| evaluated(world, &f, s)))
+            .collect();
+        Corners { step, cols, footprints }
+    }
+
+    /// The corner at pixel (x, y), if (x, y) is one.
+    fn at(&self, x: u32, y: u32) -> Option<Option<&FootprintF64>> {
+        (x % self.step == 0 && y % self.step == 0)
+            .then(|| self.footprints[(y / self.step * self.cols + x / self.step) as usize].as_ref())
+    }
+
+    /// K at pixel (x, y), bilinear in the pixel position between its tile's corners (face
+    /// units); None where a corner of nonzero weight misses the object, is flagged
+    /// [`INCOMPARABLE`] or lies on another face than `face`.
+    fn interpolated_k(&self, x: u32, y: u32, face: u8) -> Option<[f64; 3]> {
+        let (i, j) = (x / self.step, y / self.step);
+        let t = f64::from(x % self.step) / f64::from(self.step);
+        let s = f64::from(y % self.step) / f64::from(self.step);
+        let mut k = [0.0; 3];
+        for (di, dj, weight) in
+            [(0, 0, (1.0 - t) * (1.0 - s)), (1, 0, t * (1.0 - s)), (0, 1, (1.0 - t) * s), (1, 1, t * s)]
+        {
+            if weight == 0.0 {
+                continue;
+            }
+            let corner = self.footprints[((j + dj) * self.cols + i + di) as usize].as_ref()?;
+            if corner.face != face || corner.flags & INCOMPARABLE != 0 {
+                return None;
+            }
+            for (k, c) in k.iter_mut().zip(corner.k) {
+                *k += weight * c;
+            }
+        }
+        Some(k)
+    }
+}
+
+/// A pixel of a tiled frame, and whether it fell back to its own evaluation. A corner pixel
+/// takes the corner's footprint; any other takes its own centre ray (steps 1-3 and the face
+/// of section 1), K interpolated from the corners, steps 9-10 in f64 with det K = ac - b^2.
+fn tiled_pixel(world: &World, x: u32, y: u32, params: &Params, s: Schilling, corners: &Corners) -> (PixelOut, bool) {
+    if let Some(corner) = corners.at(x, y) {
+        return (corner.map_or_else(PixelOut::missed, |fp| shaded(world, fp, s)), false);
+    }
+    let Some((f, _)) = world.fragment(x, y, params) else {
+        return (PixelOut::missed(), false);
+    };
+    let shape = reference::centre(&f)
+        .filter(|c| c.flags.0 & INCOMPARABLE == 0)
+        .and_then(|c| corners.interpolated_k(x, y, c.face).map(|k| (c, k)));
+    match shape {
+        Some((c, k)) => {
+            let det = k[0] * k[2] - k[1] * k[1];
+            (shaded(world, &reference::shaped(c.face, c.uv, k, det, f.face_size, f.max_aniso, c.flags), s), false)
+        }
+        None => (shaded(world, &evaluated(world, &f, s), s), true),
+    }
+}
+
+/// [`render`] in the tile mode (decision 60): Schilling's footprint evaluated once per tile
+/// corner, every `tile` pixels in x and y, the corners shared between tiles, and K
+/// interpolated for the pixels between; each pixel keeps its own probe centre. Returns the
+/// counts for Schilling's methods; `tile` <= 1 and the other methods render per pixel.
+pub fn render_tiled(
+    world: &World,
+    method: Method,
+    params: &Params,
+    frames: u32,
+    tile: u32,
+) -> (Frame, Option<TileCount>) {
+    let Some(s) = method.schilling() else {
+        return (render(world, method, params, frames), None);
+    };
+    if tile <= 1 {
+        let frame = render(world, method, params, frames);
+        let pixels = frame.maps.as_ref().map_or(0, |m| m.face.iter().filter(|f| **f != 255).count());
+        return (frame, Some(TileCount { pixels, evaluations: pixels, fallbacks: 0 }));
+    }
+    let ((outs, corners), seconds) = timed(frames, || {
+        let corners = Corners::evaluated(world, params, s, tile);
+        (per_pixel(world, |x, y| tiled_pixel(world, x, y, params, s, &corners)), corners)
+    });
+    let fallbacks = outs.iter().filter(|(_, fell_back)| *fell_back).count();
+    let count = TileCount {
+        pixels: outs.iter().filter(|(o, _)| o.map.is_some()).count(),
+        evaluations: corners.footprints.iter().flatten().count() + fallbacks,
+        fallbacks,
+    };
+    let outs: Vec<PixelOut> = outs.into_iter().map(|(o, _)| o).collect();
+    (frame(world, &outs, seconds), Some(count))
 }
 
 /// The perturbed unit normal a sub-ray sees: the exact surface normal with the level-0
@@ -515,5 +675,58 @@ mod tests {
         // A derivative through the major axis: d|ma| enters with -u.
         let g = gpu_footprint(r, DVec3::new(0.0, 0.0, 0.1), DVec3::new(0.0, 0.001, 0.0), 512, 16);
         assert!((g.axis[0] + 0.3 * 0.1).abs() < 1e-12 && (g.axis[1] - 0.2 * 0.1).abs() < 1e-12, "{:?}", g.axis);
+    }
+    /// A corner grid of `step`-pixel tiles, 3 x 3 corners, with K affine in the pixel
+    /// position and every corner on face `faces(i, j)`.
+    fn grid(step: u32, k: impl Fn(f64, f64) -> [f64; 3], faces: impl Fn(u32, u32) -> u8) -> Corners {
+        let footprints = (0..9)
+            .map(|n| {
+                let (i, j) = (n % 3, n / 3);
+                Some(FootprintF64 {
+                    face: faces(i, j),
+                    uv: [0.0; 2],
+                    k: k(f64::from(i * step), f64::from(j * step)),
+                    axes: [0.0; 2],
+                    major: [0.0, 1.0],
+                    probes: 1,
+                    lod: 0.0,
+                    flags: 0,
+                })
+            })
+            .collect();
+        Corners { step, cols: 3, footprints }
+    }
+
+    /// Bilinear interpolation is exact for a K affine in the pixel position: every pixel of
+    /// both tiles gets the affine value to rounding.
+    #[test]
+    fn interpolation_is_exact_for_affine_k() {
+        let affine =
+            |x: f64, y: f64| [1e-5 + 3e-7 * x - 2e-7 * y, -4e-7 + 1e-8 * x + 5e-8 * y, 2e-5 - 1e-7 * x + 6e-7 * y];
+        let corners = grid(8, affine, |_, _| 4);
+        for (x, y) in (0..16).flat_map(|x| (0..16).map(move |y| (x, y))) {
+            let got = corners.interpolated_k(x, y, 4).expect("comparable corners");
+            let want = affine(f64::from(x), f64::from(y));
+            for (g, w) in got.iter().zip(want) {
+                // A few units in the last place of K's largest entry (~2.6e-5).
+                assert!((g - w).abs() <= 1e-19, "({x}, {y}): {got:?} vs {want:?}");
+            }
+        }
+    }
+
+    /// A tile with a corner on another face, or a flagged corner, has no interpolated K,
+    /// except where that corner's weight is 0 (the tile's edges away from it).
+    #[test]
+    fn corners_on_another_face_or_flagged_are_not_interpolated() {
+        let k = [2f64.powi(-16), 0.0, 2f64.powi(-16)];
+        let mut corners = grid(4, |_, _| k, |i, j| if (i, j) == (1, 1) { 0 } else { 4 });
+        assert_eq!(corners.interpolated_k(1, 1, 4), None);
+        assert_eq!(corners.interpolated_k(1, 0, 4), Some(k));
+        assert_eq!(corners.interpolated_k(6, 6, 0), None);
+        corners.footprints[4] = corners.footprints[0].map(|fp| FootprintF64 { flags: Flags::FACE_TIE.0, ..fp });
+        assert_eq!(corners.interpolated_k(1, 1, 4), None);
+        assert_eq!(corners.interpolated_k(0, 1, 4), Some(k));
+        corners.footprints[4] = None;
+        assert_eq!(corners.interpolated_k(3, 3, 4), None);
     }
 }
