@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 use footprint_core::{EffectSet, TableMode, UnknownName};
 use footprint_sim::commands::eval::{self, Engine};
 use footprint_sim::experiment::demo::{self, DemoError};
+use footprint_sim::experiment::render;
 use footprint_sim::numeric::formats::Format;
 use footprint_sim::scene::world;
 use std::path::PathBuf;
@@ -93,7 +94,7 @@ enum Command {
         scene: PathBuf,
         /// Methods besides the ground truth, comma-separated: point, gpu, reference, ellipse
         /// (the elliptical probe rule on the core's footprint), core.
-        #[arg(long, value_delimiter = ',', value_parser = footprint_sim::experiment::render::METHOD_NAMES)]
+        #[arg(long, value_delimiter = ',', value_parser = render::METHOD_NAMES)]
         method: Vec<String>,
         /// Core formats for `core`, comma-separated (default: fx32,fx16,f32; quick: fx32).
         #[arg(long, value_delimiter = ',', value_parser = Format::parse)]
@@ -111,8 +112,26 @@ enum Command {
         /// A small, fast run: a quarter of the resolution, 64 rays per pixel, one format.
         #[arg(long)]
         quick: bool,
+        /// Tile mode (decision 60): Schilling's methods evaluate the footprint at every N-th
+        /// pixel in x and y and interpolate K between; 1 evaluates every pixel.
+        #[arg(long, value_name = "N", default_value_t = 1, value_parser = tile_size())]
+        tile: u32,
         /// Output folder.
         #[arg(long)]
+        out: PathBuf,
+    },
+    /// What the tile mode costs: every built-in scene with Schilling's f64 reference and the
+    /// core (fx32, table 10) tiled at 4, 8 and 16 pixels against per-pixel evaluation and the
+    /// ground truth; writes tiles.md.
+    Tiles {
+        /// Ground-truth rays per pixel, a square.
+        #[arg(long, default_value_t = 1024, value_parser = demo::square_spp)]
+        spp: u32,
+        /// A quarter of the resolution.
+        #[arg(long)]
+        quick: bool,
+        /// Output folder.
+        #[arg(long, default_value = "out/tiles")]
         out: PathBuf,
     },
     /// What accuracy costs: every format x table x effect set against the f64 reference on a
@@ -170,6 +189,11 @@ where
     PossibleValuesParser::new(all.iter().map(|&v| name(v))).try_map(|s| s.parse::<T>())
 }
 
+/// The value parser of `--tile`: a whole number of pixels from 1 to [`render::MAX_TILE`].
+fn tile_size() -> clap::builder::RangedI64ValueParser<u32> {
+    clap::value_parser!(u32).range(1..=i64::from(render::MAX_TILE))
+}
+
 fn fail(e: impl std::fmt::Display) -> ExitCode {
     eprintln!("footprint: {e}");
     ExitCode::from(1)
@@ -198,12 +222,26 @@ fn main() -> ExitCode {
                 }
             }
         }
-        Command::Render { scene, method, format, table, spp, dump, quick, out } => {
+        Command::Render { scene, method, format, table, spp, dump, quick, tile, out } => {
             let command = std::env::args().collect::<Vec<_>>().join(" ");
-            let opts = demo::render_options(quick, method, format, table, spp);
+            let opts = demo::render_options(quick, method, format, table, spp, tile);
             match demo::run(&[scene], quick, &opts, &out, dump, &command) {
                 Ok(()) => {
                     println!("wrote {}", out.join("report.md").display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(e),
+            }
+        }
+        Command::Tiles { spp, quick, out } => {
+            let command = std::env::args().collect::<Vec<_>>().join(" ");
+            let result = world::builtin_scenes()
+                .map_err(DemoError::from)
+                .and_then(|paths| footprint_sim::experiment::tiles::run(&paths, quick, spp, &out, &command));
+            match result {
+                Ok(text) => {
+                    println!("{text}");
+                    println!("wrote {}", out.join("tiles.md").display());
                     ExitCode::SUCCESS
                 }
                 Err(e) => fail(e),

@@ -49,7 +49,7 @@ pub fn run(
             methods = report::headline_methods(&run);
         }
     }
-    let text = report::header(command, opts.ground_truth_spp, &methods, &rows) + &sections;
+    let text = report::header(command, opts.ground_truth_spp, opts.tile, &methods, &rows) + &sections;
     Ok(imaging::write_atomic(&out.join("report.md"), text.as_bytes())?)
 }
 
@@ -71,8 +71,9 @@ pub fn render_options(
     formats: Vec<Format>,
     tables: Vec<TableMode>,
     spp: Option<u32>,
+    tile: u32,
 ) -> Options {
-    let mut o = if quick { Options::quick() } else { Options::full() };
+    let mut o = Options { tile, ..if quick { Options::quick() } else { Options::full() } };
     if !methods.is_empty() {
         o.methods = methods;
     }

@@ -255,11 +255,14 @@ pub fn headline_rows(world: &World, run: &SceneRun) -> (String, String) {
 }
 
 /// The report's header and headline tables; `methods` are the headline's, in order.
-pub fn header(command: &str, gt_spp: u32, methods: &[Method], rows: &[(String, String)]) -> String {
+pub fn header(command: &str, gt_spp: u32, tile: u32, methods: &[Method], rows: &[(String, String)]) -> String {
     let mut s = String::new();
     let names: Vec<String> = methods.iter().map(Method::name).collect();
     let _ = writeln!(s, "# footprint report\n");
     let _ = writeln!(s, "Command: `{command}`. Ground truth: {gt_spp} stratified rays per pixel with the {} (the one filter of every scene and method, decision 50), level-0 bilinear, exact normals and full-resolution bump geometry per ray; PSNR on interior pixels, SSIM with silhouettes taken from the ground truth; LDR maps clamped, HDR maps tone-mapped by Reinhard x/(1+x), both sRGB-encoded. Schilling's methods run with pixel_radius {:.4} and K3 weight {:.4}, derived from the filter (decision 50); `ellipse-*` is the elliptical probe rule on the core's footprint (decision 51). Times are wall-clock medians of frames on this machine with rayon over rows; texel fetches: 8 per trilinear probe, 4 per probe on one level, 4 per supersampling ray.\n", render::FILTER, render::derived_params().pixel_radius, render::derived_params().k3_scale);
+    if tile > 1 {
+        let _ = writeln!(s, "Tile mode (decision 60): Schilling's methods evaluate the footprint once per {tile} x {tile} pixel tile corner and interpolate K between; `footprint tiles` measures what it costs.\n");
+    }
     let _ = writeln!(s, "## Headline\n");
     let _ = writeln!(s, "PSNR (dB) / SSIM:\n");
     let _ = writeln!(s, "| scene | effects | {} |", names.join(" | "));

@@ -29,6 +29,9 @@ pub struct Options {
     pub methods: Vec<String>,
     /// Frames timed per method and per matching supersampling rate (the median is kept).
     pub frames: u32,
+    /// Schilling's methods evaluate the footprint once per `tile` x `tile` pixels (1: per
+    /// pixel; [`render::render_tiled`]).
+    pub tile: u32,
 }
 
 impl Options {
@@ -43,6 +46,7 @@ impl Options {
             k3_scales: vec![1.0, 2.0],
             methods: render::METHOD_NAMES.map(String::from).to_vec(),
             frames: 5,
+            tile: 1,
         }
     }
 
@@ -247,12 +251,17 @@ fn with_derived(values: &[f64], derived: f64) -> Vec<f64> {
     v
 }
 
+/// [`render::interior`] of every pixel, row-major.
+pub fn interior_mask(world: &World) -> Vec<bool> {
+    let (w, h) = (world.camera.width, world.camera.height);
+    (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| render::interior(world, x, y)).collect()
+}
+
 /// Runs the experiment; `progress` is told each step's name.
 pub fn run(world: &World, opts: &Options, progress: &dyn Fn(&str)) -> SceneRun {
     let (w, h) = (world.camera.width, world.camera.height);
     progress("interior mask");
-    let interior: Vec<bool> =
-        (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).map(|(x, y)| render::interior(world, x, y)).collect();
+    let interior = interior_mask(world);
     progress("ground truth");
     let gt = render::render(world, Method::Supersample(opts.ground_truth_spp), &Params::default(), 1);
     let params = render::derived_params();
@@ -268,7 +277,7 @@ pub fn run(world: &World, opts: &Options, progress: &dyn Fn(&str)) -> SceneRun {
     let mut results = Vec::new();
     for m in methods(opts) {
         progress(&m.name());
-        let frame = render::render(world, m, &params, opts.frames);
+        let (frame, _) = render::render_tiled(world, m, &params, opts.frames, opts.tile);
         let quality = quality(&frame.image, &gt.image, &interior, world);
         let fetches = Fetches::of(&frame, &interior);
         results.push(MethodResult { method: m, frame, quality, fetches });
