@@ -11,4 +11,5 @@ mod reduced;
 mod reference_agreement;
 mod scenes;
 mod stability;
+mod tiles;
 mod whole_range;
