@@ -676,6 +676,7 @@ mod tests {
         let g = gpu_footprint(r, DVec3::new(0.0, 0.0, 0.1), DVec3::new(0.0, 0.001, 0.0), 512, 16);
         assert!((g.axis[0] + 0.3 * 0.1).abs() < 1e-12 && (g.axis[1] - 0.2 * 0.1).abs() < 1e-12, "{:?}", g.axis);
     }
+
     /// A corner grid of `step`-pixel tiles, 3 x 3 corners, with K affine in the pixel
     /// position and every corner on face `faces(i, j)`.
     fn grid(step: u32, k: impl Fn(f64, f64) -> [f64; 3], faces: impl Fn(u32, u32) -> u8) -> Corners {
