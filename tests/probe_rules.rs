@@ -1,5 +1,5 @@
 //! The probe rules: the paper's (step 10) renders what it rendered before the elliptical rule
-//! existed, and the elliptical rule (decision 51) on hand-computed footprints.
+//! existed, and the elliptical rule (decisions 51, 59) on hand-computed footprints.
 
 use footprint_sim::experiment::render::{self, Method};
 use footprint_sim::numeric::fragment::FootprintF64;
@@ -58,31 +58,55 @@ fn elliptical_rule_on_a_circle() {
     let l = 47f64.sqrt() / 2.0;
     let e = elliptical_probes(&footprint(4, [0.25, -0.5], [l, l], [0.0, 1.0]), 512, 16);
     assert_eq!(e.probes, vec![(4, [0.25, -0.5], 1.0)]);
-    assert!(near(e.lod, 2.0, 1e-12) && e.spacing == 0.0, "{e:?}");
+    assert!(near(e.lod, 2.0, 1e-12) && e.spacing == 0.0 && e.rows == 1, "{e:?}");
+}
+
+/// A smaller circle, L = sqrt(2) texels, between levels 0 and 1 (decision 59): sigma^2 =
+/// 2/3, lod_minor = log2(8/3 + 1/3)/2 = log2(3)/2 = 0.79 in (1/2, 1) and sigma1^2 - 1/6 =
+/// 1/2 <= SPACING^2/4 = 1: two rows on level 0 at +-offset, offset^2 = 2/3 - 1/6 = 1/2. The
+/// row's rest 1/2, ratio 1.25 sqrt(1/2)/sqrt(1/6) = 2.17 -> 3, at most 2 in a row: u = +-1/2,
+/// equal weights exp(-1), spread 1/4, spacing sqrt(2) texels. Four probes of weight 1/4 at
+/// +-sqrt(2)/2 texels along r1 and r2 = (-r1y, r1x), lod 0.
+#[test]
+fn elliptical_rule_on_a_circle_between_levels_0_and_1() {
+    let l = 2f64.sqrt();
+    let major = [0.6, 0.8];
+    let e = elliptical_probes(&footprint(4, [0.25, -0.5], [l, l], major), 512, 16);
+    assert!(e.rows == 2 && e.lod == 0.0 && e.probes.len() == 4, "{e:?}");
+    assert!(near(e.spacing, 2f64.sqrt(), 1e-12) && near(e.offset, 0.5f64.sqrt(), 1e-12), "{e:?}");
+    let h = 0.5f64.sqrt() / 256.0;
+    let minor = [-0.8, 0.6];
+    // Row by row: the row at -offset first, each along r1 from -spacing/2.
+    for (k, (face, uv, w)) in e.probes.iter().enumerate() {
+        let (a, b) = (if k % 2 == 0 { -h } else { h }, if k < 2 { -h } else { h });
+        let want = [0.25 + a * major[0] + b * minor[0], -0.5 + a * major[1] + b * minor[1]];
+        assert!(*face == 4 && near(uv[0], want[0], 1e-15) && near(uv[1], want[1], 1e-15), "{:?}", e.probes);
+        assert!(near(*w, 0.25, 1e-15), "{:?}", e.probes);
+    }
 }
 
 /// A 16:1 ellipse at 30 degrees, L2 = sqrt(11/4) = 1.65831, L1 = 16 L2 = 26.5330 texels:
 /// sigma2^2 = 11/12, lod_minor = log2(4 * 11/12 + 1/3)/2 = log2(4)/2 = 1, one probe's
-/// variance (4 - 1/3)/4 = 11/12; rest = 256 * 11/12 - 11/12 = 233.75; ratio 2
-/// sqrt(233.75)/sqrt(11/12) = 2 * 15.2889/0.957427 = 31.94 -> N = 16 (max_aniso).
-/// u_k = k - 7.5, w_k = exp(-8 u^2/225): for |u| = 0.5, 1.5, ..., 7.5 w = 0.991150,
-/// 0.923116, 0.800737, 0.646930, 0.486752, 0.341120, 0.222650, 0.135335; sum over the half
-/// 4.547790, sum w u^2 over the half 52.449463, so spread = 11.53280 and d =
-/// sqrt(233.75/11.53280) = 4.502030 texels; log2 d = 2.17058, within 1/4 of 2: lod 2.
-/// Probe 0 weighs 0.135335/(2 * 4.547790) = 0.0148794 and sits -7.5 d/256 = -0.131895
-/// face units along (cos 30, sin 30) = (0.866025, 0.5); probe 7 (u = -0.5) weighs 0.991150 /
-/// 9.095580 = 0.108970 (the hand sums carry 6 digits: tolerances 1e-5 to 1e-6).
+/// variance (4 - 1/3)/4 = 11/12; rest = 256 * 11/12 - 11/12 = 233.75; ratio 1.25
+/// sqrt(233.75)/sqrt(11/12) = 1.25 * 15.2889/0.957427 = 19.96 -> N = 16 (max_aniso).
+/// u_k = k - 7.5, w_k = exp(-(2 u_k/15)^2) = exp(-4 u^2/225): for |u| = 0.5, 1.5, ..., 7.5
+/// w = 0.995565, 0.960789, 0.894839, 0.804304, 0.697676, 0.584045, 0.471842, 0.367879; sum
+/// over the half 5.776941, sum w u^2 over the half 90.279979, so spread = 15.627645 and d =
+/// sqrt(233.75/15.627645) = 3.867489 texels; log2(d/2) = 0.95 < lod_minor: lod 1. Probe 0
+/// weighs 0.367879/(2 * 5.776941) = 0.0318403 and sits -7.5 d/256 = -0.113305 face units
+/// along (cos 30, sin 30) = (0.866025, 0.5); probe 7 (u = -0.5) weighs 0.995565/11.553882 =
+/// 0.086167 (the hand sums carry 6 digits: tolerances 1e-5 to 1e-6).
 #[test]
 fn elliptical_rule_on_a_16_to_1_ellipse_at_30_degrees() {
     let l2 = 2.75f64.sqrt();
     let major = [3f64.sqrt() / 2.0, 0.5];
     let e = elliptical_probes(&footprint(4, [0.0, 0.0], [16.0 * l2, l2], major), 512, 16);
     assert_eq!(e.probes.len(), 16);
-    assert!(near(e.spacing, 4.502030, 1e-6) && e.lod == 2.0, "{e:?}");
+    assert!(near(e.spacing, 3.867489, 1e-6) && e.lod == 1.0 && e.rows == 1, "{e:?}");
     let (face, uv, w) = e.probes[0];
-    assert!(face == 4 && near(w, 0.0148794, 1e-7), "{:?}", e.probes[0]);
-    assert!(near(uv[0], -0.131895 * 0.866025, 1e-6) && near(uv[1], -0.131895 * 0.5, 1e-6), "{uv:?}");
-    assert!(near(e.probes[7].2, 0.991150 / 9.095580, 1e-5), "{:?}", e.probes[7]);
+    assert!(face == 4 && near(w, 0.0318403, 1e-7), "{:?}", e.probes[0]);
+    assert!(near(uv[0], -0.113305 * 0.866025, 1e-6) && near(uv[1], -0.113305 * 0.5, 1e-6), "{uv:?}");
+    assert!(near(e.probes[7].2, 0.995565 / 11.553882, 1e-5), "{:?}", e.probes[7]);
     assert!(near(e.probes.iter().map(|p| p.2).sum::<f64>(), 1.0, 1e-12));
     for (a, b) in e.probes.iter().zip(e.probes.iter().rev()) {
         assert!(near(a.1[0], -b.1[0], 1e-15) && near(a.1[1], -b.1[1], 1e-15) && a.2 == b.2, "not symmetric");
@@ -90,19 +114,19 @@ fn elliptical_rule_on_a_16_to_1_ellipse_at_30_degrees() {
 }
 
 /// An ellipse straddling the +z/+x edge: centre u = 0.997 on +z, major along u, L2 = 0,
-/// L1 = sqrt(2) texels. sigma1^2 = 2/3; lod_minor = log2(1/3)/2 < 0 -> 0, one probe's
-/// variance 1/6, rest = 1/2; ratio 2 sqrt(1/2)/sqrt(1/6) = 3.4641 -> N = 4. u = +-0.5,
-/// +-1.5, w = exp(-8 u^2/9) = 0.800737, 0.135335: spread = (0.200184 + 0.304504)/0.936072
-/// = 0.539155, d = sqrt(0.5/0.539155) = 0.963004 texels < 1: lod 0. Probes at 0.997 +
-/// u d/256: 0.991357, 0.995119, 0.998881 on +z, and 1.002643 beyond the edge, where r =
-/// (1.002643, 0, 1) lies on +x with u = -rz/|rx| = -1/1.002643 = -0.997364, v = 0.
-/// Weights 0.135335/1.872144 = 0.0722889 at the ends, 0.427711 inside.
+/// L1 = sqrt(2) texels. sigma1^2 = 2/3; lod_minor = log2(1/3)/2 < 0 -> 0 (one row), one
+/// probe's variance 1/6, rest = 1/2; ratio 1.25 sqrt(1/2)/sqrt(1/6) = 2.165 -> N = 3. u =
+/// -1, 0, 1, w = exp(-u^2) = 0.367879, 1, 0.367879: spread = 0.735759/1.735759 = 0.423883,
+/// d = sqrt(0.5/0.423883) = 1.086080 texels, log2(d/2) < 0: lod 0. Probes at 0.997 + u
+/// d/256: 0.992757 and 0.997 on +z, and 1.001243 beyond the edge, where
+/// r = (1.001243, 0, 1) lies on +x with u = -rz/|rx| = -1/1.001243 = -0.998759, v = 0.
+/// Weights 0.367879/1.735759 = 0.211942 at the ends, 0.576117 in the middle.
 #[test]
 fn elliptical_rule_across_a_face_edge() {
     let e = elliptical_probes(&footprint(4, [0.997, 0.0], [2f64.sqrt(), 0.0], [1.0, 0.0]), 512, 16);
-    assert!(near(e.spacing, 0.963004, 1e-6) && e.lod == 0.0, "{e:?}");
-    let want = [(4, 0.991357, 0.0722889), (4, 0.995119, 0.427711), (4, 0.998881, 0.427711), (0, -0.997364, 0.0722889)];
-    assert_eq!(e.probes.len(), 4);
+    assert!(near(e.spacing, 1.086080, 1e-6) && e.lod == 0.0 && e.rows == 1, "{e:?}");
+    let want = [(4, 0.992757, 0.211942), (4, 0.997, 0.576117), (0, -0.998759, 0.211942)];
+    assert_eq!(e.probes.len(), 3);
     for ((face, uv, w), (wf, wu, ww)) in e.probes.iter().zip(want) {
         assert!(*face == wf && near(uv[0], wu, 1e-6) && uv[1].abs() < 1e-15 && near(*w, ww, 1e-6), "{:?}", e.probes);
     }

@@ -48,7 +48,7 @@ pub enum Method {
     Reference,
     /// Schilling's method with the core.
     Core(Format, TableMode),
-    /// The elliptical probe rule (decision 51) on the core's footprint.
+    /// The elliptical probe rule (decisions 51, 59) on the core's footprint.
     Elliptical(Format, TableMode),
     /// Stratified supersampling with `spp` (a square) sub-pixel rays, the tent filter.
     Supersample(u32),
@@ -194,7 +194,7 @@ fn shade(world: &World, fp: &FootprintF64) -> ([f32; 3], u32) {
     (sum.map(|s| s / n), probes.len() as u32 * world.env.trilinear_fetches(fp.lod))
 }
 
-/// The colour of a footprint by the elliptical rule (decision 51), its fetches and map.
+/// The colour of a footprint by the elliptical rule (decisions 51, 59), its fetches and map.
 fn shade_elliptical(world: &World, fp: &FootprintF64) -> PixelOut {
     let size = world.env.face_size();
     let e = shading::elliptical_probes(fp, size, world.max_aniso);
@@ -209,7 +209,7 @@ fn shade_elliptical(world: &World, fp: &FootprintF64) -> PixelOut {
     let texels = f64::from(size) / 2.0;
     let map = MapPixel {
         lod: e.lod,
-        half_line: e.spacing * f64::from(n) / 2.0 / texels,
+        half_line: e.spacing * f64::from(n / e.rows) / 2.0 / texels,
         probes: n,
         ..MapPixel::schilling(fp)
     };
@@ -318,7 +318,7 @@ fn maps(world: &World, outs: &[PixelOut]) -> Maps {
 }
 
 /// A Schilling pixel: the footprint from the reference or the core, its probes by the
-/// paper's rule or decision 51's.
+/// paper's rule or decisions 51 and 59's.
 fn footprint_pixel(world: &World, x: u32, y: u32, params: &Params, s: Schilling) -> PixelOut {
     match world.fragment(x, y, params) {
         Some((f, _)) => shaded(world, &evaluated(world, &f, s), s),

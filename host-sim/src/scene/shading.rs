@@ -75,61 +75,90 @@ pub fn probe_variance(lod: f64) -> f64 {
     (4f64.powf(lod) - 1.0 / 3.0) / 4.0
 }
 
-/// How close to a whole level the elliptical rule's lod is snapped to it (decision 51): a
-/// probe 2^(1/4) = 1.19 times too wide or narrow at most, half the fetches of a trilinear one.
-pub const SNAP: f64 = 0.25;
+/// The elliptical rule's probes per ratio of the rest of the major axis's deviation to one
+/// probe's (decision 59): `N = ceil(COUNT sqrt(rest)/sqrt(probe_variance(lod_minor)))`.
+pub const COUNT: f64 = 1.25;
 
-/// The elliptical rule's probes (decision 51): face, face coordinates and weight of each.
+/// How many texels of their level neighbouring probes may lie apart before the level rises
+/// (decision 59): `lod >= log2(d/SPACING)`.
+pub const SPACING: f64 = 2.0;
+
+/// The elliptical rule's probes (decisions 51, 59): face, face coordinates and weight of each.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EllipticalProbes {
-    /// (face, uv, weight) per probe, along the major axis; the weights sum to 1.
+    /// (face, uv, weight) per probe, row by row along the major axis; the weights sum to 1.
     pub probes: Vec<(u8, [f64; 2], f64)>,
-    /// Level of detail of every probe.
+    /// Level of detail of every probe: a whole level, so each probe is one bilinear lookup.
     pub lod: f64,
-    /// Distance between neighbouring probes in level-0 texels (0 for one probe).
+    /// Distance between neighbouring probes of a row in level-0 texels (0 for one probe).
     pub spacing: f64,
+    /// Rows: 1, or 2 at level 0 (+-`offset` along the minor axis).
+    pub rows: u32,
+    /// Distance of each row from the centre along the minor axis in level-0 texels.
+    pub offset: f64,
 }
 
-/// The elliptical probe rule (decision 51) for a footprint on a face of `face_size` texels.
-/// With `sigma_i = L_i/sqrt(3)` (`L_i = lambda_i face_size/2` texels: the second moment of
-/// the paper's equal probes over +-lambda1, decision 50):
-/// - the minor axis sets the level where one probe's variance is sigma2^2,
-///   `lod_minor = log2(4 sigma2^2 + 1/3)/2` ([`probe_variance`]), at least 0;
-/// - the probes along r1 carry the rest, `rest = sigma1^2 - probe_variance(lod_minor)`:
-///   `N = clamp(ceil(2 sqrt(rest) / sqrt(probe_variance(lod_minor))), 1, max_aniso)`: the
-///   Gaussian's +-2 sqrt(rest) at about one probe per texel of the level (2 probe
-///   deviations), no power of two;
-/// - probe k sits at `u_k d` along r1, `u_k = k - (N-1)/2`, weighted `w_k = exp(-2 (2 u_k /
-///   (N-1))^2)` (Feline's Gaussian, alpha 2 over the line's half-length), the spacing d such
-///   that the weighted variance is the rest: `d^2 sum w u^2 / sum w = rest`;
-/// - `lod = max(lod_minor, log2 d)` (probes no further apart than a texel of their level),
-///   clamped to [0, log2 face_size]; within [`SNAP`] of a whole level it is that level (one
-///   bilinear lookup: 4 texel fetches instead of 8).
+/// The elliptical probe rule (decisions 51 and 59) for a footprint on a face of `face_size`
+/// texels. With `sigma_i = L_i/sqrt(3)` (`L_i = lambda_i face_size/2` texels: the second
+/// moment of the paper's equal probes over +-lambda1, decision 50):
+/// - the minor axis wants the level where one probe's variance is sigma2^2,
+///   `lod_minor = log2(4 sigma2^2 + 1/3)/2` ([`probe_variance`]), at least 0; where it lies
+///   in (1/2, 1), which rounds to level 1, the probes stay on level 0 in two rows at
+///   `+-offset` along r2, `offset^2 = sigma2^2 - 1/6` (the box-built level 1 holds moiré
+///   of textures finer than its texel; two level-0 lookups cost one trilinear probe);
+/// - the probes of a row carry the rest of the major axis, `rest = sigma1^2 -
+///   probe_variance(lod_minor)` (lod_minor 0 for two rows):
+///   `N = clamp(ceil(COUNT sqrt(rest) / sqrt(probe_variance(lod_minor))), 1, max_aniso)`,
+///   no power of two;
+/// - probe k sits at `u_k d` along r1, `u_k = k - (N-1)/2`, weighted `w_k = exp(-(2 u_k /
+///   (N-1))^2)` (a Gaussian as Feline's, alpha 1 over the line's half-length), the spacing
+///   d such that the weighted variance is the rest: `d^2 sum w u^2 / sum w = rest`;
+/// - `lod = max(lod_minor, log2(d / SPACING))` (neighbours at most [`SPACING`] texels of
+///   their level apart), clamped to [0, log2 face_size], rounded to the nearest whole level
+///   (0 for two rows): one bilinear lookup, 4 texel fetches, per probe.
 pub fn elliptical_probes(fp: &FootprintF64, face_size: u32, max_aniso: u32) -> EllipticalProbes {
     let texels = f64::from(face_size) / 2.0;
     let top = f64::from(face_size.max(1)).log2();
     let sigma = fp.axes.map(|l| l * texels / 3f64.sqrt());
     let lod_minor = ((4.0 * sigma[1] * sigma[1] + 1.0 / 3.0).log2() / 2.0).clamp(0.0, top);
+    // Two probes per row at u = +-1/2 have spread 1/4: the row holds SPACING^2/4 at most.
+    let rest0 = sigma[0] * sigma[0] - probe_variance(0.0);
+    let rows = if lod_minor > 0.5 && lod_minor < 1.0 && rest0 <= SPACING * SPACING / 4.0 { 2 } else { 1 };
+    let (lod_minor, offset) =
+        if rows == 2 { (0.0, (sigma[1] * sigma[1] - probe_variance(0.0)).sqrt()) } else { (lod_minor, 0.0) };
     let rest = (sigma[0] * sigma[0] - probe_variance(lod_minor)).max(0.0);
-    let ratio = 2.0 * rest.sqrt() / probe_variance(lod_minor).sqrt();
-    let n = ratio.ceil().clamp(1.0, f64::from(max_aniso.max(1))) as u32;
+    let ratio = COUNT * rest.sqrt() / probe_variance(lod_minor).sqrt();
+    let most = if rows == 2 { 2 } else { max_aniso.max(1) };
+    let n = ratio.ceil().clamp(1.0, f64::from(most)) as u32;
     let offsets: Vec<f64> = (0..n).map(|k| f64::from(k) - f64::from(n - 1) / 2.0).collect();
     let weights: Vec<f64> =
-        offsets.iter().map(|u| if n > 1 { (-2.0 * (2.0 * u / f64::from(n - 1)).powi(2)).exp() } else { 1.0 }).collect();
-    let total: f64 = weights.iter().sum();
-    let spread = offsets.iter().zip(&weights).map(|(u, w)| w * u * u).sum::<f64>() / total;
+        offsets.iter().map(|u| if n > 1 { (-(2.0 * u / f64::from(n - 1)).powi(2)).exp() } else { 1.0 }).collect();
+    let total: f64 = weights.iter().sum::<f64>() * f64::from(rows);
+    let spread = offsets.iter().zip(&weights).map(|(u, w)| w * u * u).sum::<f64>() * f64::from(rows) / total;
     let spacing = if spread > 0.0 { (rest / spread).sqrt() } else { 0.0 };
-    let lod = if spacing > 0.0 { lod_minor.max(spacing.log2()) } else { lod_minor }.clamp(0.0, top);
-    let lod = if (lod - lod.round()).abs() < SNAP { lod.round() } else { lod };
-    let probes = offsets
+    let lod = if rows == 2 {
+        0.0
+    } else if spacing > 0.0 {
+        lod_minor.max((spacing / SPACING).log2()).clamp(0.0, top).round()
+    } else {
+        lod_minor.round()
+    };
+    let minor = [-fp.major[1], fp.major[0]];
+    let sides: &[f64] = if rows == 2 { &[-1.0, 1.0] } else { &[0.0] };
+    let probes = sides
         .iter()
-        .zip(&weights)
-        .map(|(u, w)| {
-            let (face, uv) = along(fp.face, fp.uv, fp.major, u * spacing / texels);
-            (face, uv, w / total)
+        .flat_map(|side| {
+            offsets.iter().zip(&weights).map(move |(u, w)| {
+                let t = [u * spacing / texels, side * offset / texels];
+                let p = [fp.major[0] * t[0] + minor[0] * t[1], fp.major[1] * t[0] + minor[1] * t[1]];
+                let len = p[0].hypot(p[1]);
+                let (face, uv) =
+                    if len > 0.0 { along(fp.face, fp.uv, [p[0] / len, p[1] / len], len) } else { (fp.face, fp.uv) };
+                (face, uv, w / total)
+            })
         })
         .collect();
-    EllipticalProbes { probes, lod, spacing }
+    EllipticalProbes { probes, lod, spacing, rows, offset }
 }
 
 #[cfg(test)]
