@@ -59,7 +59,7 @@ pub enum Method {
 struct Schilling {
     /// The core in a format and table, or (None) the f64 reference.
     core: Option<(Format, TableMode)>,
-    /// Decision 51's elliptical probes instead of the paper's rule.
+    /// The elliptical probes of decisions 51 and 59 instead of the paper's rule.
     elliptical: bool,
 }
 
