@@ -133,8 +133,9 @@ pub fn elliptical_probes(fp: &FootprintF64, face_size: u32, max_aniso: u32) -> E
     let offsets: Vec<f64> = (0..n).map(|k| f64::from(k) - f64::from(n - 1) / 2.0).collect();
     let weights: Vec<f64> =
         offsets.iter().map(|u| if n > 1 { (-(2.0 * u / f64::from(n - 1)).powi(2)).exp() } else { 1.0 }).collect();
-    let total: f64 = weights.iter().sum::<f64>() * f64::from(rows);
-    let spread = offsets.iter().zip(&weights).map(|(u, w)| w * u * u).sum::<f64>() * f64::from(rows) / total;
+    let row_total: f64 = weights.iter().sum();
+    let spread = offsets.iter().zip(&weights).map(|(u, w)| w * u * u).sum::<f64>() / row_total;
+    let total = row_total * f64::from(rows);
     let spacing = if spread > 0.0 { (rest / spread).sqrt() } else { 0.0 };
     let lod = if rows == 2 {
         0.0
