@@ -3,8 +3,12 @@
 // power of two p <= max_aniso with p max(L2, 1) >= max(L1, 1) (aniso_clamped when none),
 // lod = log2 max(L2, L1 / max_aniso) (0 up to one texel, by Num::log2_mantissa; lod_clamped
 // at log2 face size), step = (lambda1 / N) r1 @P (pipeline::plain: floor, saturated beyond
-// 32); L = lambda face_size / 2.
-module fp_assembly #(parameter WB = 32) (
+// 32); L = lambda face_size / 2. PIPE = 1: the roots pipelined (mx_wide_sqrt), every output
+// assembly_clocks(PIPE) clocks after the inputs (mx_functions.vh); PIPE = 0: combinational.
+module fp_assembly #(parameter WB = 32, PIPE = 0) (
+    /* verilator lint_off UNUSEDSIGNAL */  // PIPE = 0 reads no clock
+    input             clk,
+    /* verilator lint_on UNUSEDSIGNAL */
     input  [WB-1:0]   l1sq_m,
     input  [31:0]     l1sq_e,
     input  [WB-1:0]   l2sq_m,
@@ -102,17 +106,23 @@ module fp_assembly #(parameter WB = 32) (
         end
     endfunction
 
-    // The semi-axes (pipeline::assembly; Real::wide: a mantissa as a term @T).
+    // The semi-axes (pipeline::assembly; Real::wide: a mantissa as a term @T), and the other
+    // inputs taken to them.
     wire [WB-1:0] r1, r2;
     wire [31:0] r1_e, r2_e;
-    mx_wide_sqrt #(.WB(WB)) sqrt1 (.a(widen(l1sq_m) << (TF - M)), .e(l1sq_e), .m(r1), .m_e(r1_e));
-    mx_wide_sqrt #(.WB(WB)) sqrt2 (.a(widen(l2sq_m) << (TF - M)), .e(l2sq_e), .m(r2), .m_e(r2_e));
+    mx_wide_sqrt #(.WB(WB), .STEP(root_step(PIPE))) sqrt1 (.clk(clk), .a(widen(l1sq_m) << (TF - M)), .e(l1sq_e),
+                                                           .m(r1), .m_e(r1_e));
+    mx_wide_sqrt #(.WB(WB), .STEP(root_step(PIPE))) sqrt2 (.clk(clk), .a(widen(l2sq_m) << (TF - M)), .e(l2sq_e),
+                                                           .m(r2), .m_e(r2_e));
+    wire [2*WB-1:0] major_r;
+    wire [4:0] fs_r, ma_r;
+    fp_delay #(.W(2*WB+10), .N(root_clocks(PIPE))) to_roots (.clk(clk), .d({major, fs, ma}), .q({major_r, fs_r, ma_r}));
     mx_block_of #(.WB(WB), .N(2)) axes (.a({widen(r2) << (TF - M), widen(r1) << (TF - M)}), .e({r2_e, r1_e}),
                                         .m(axes_m), .m_e(axes_e));
 
     // Texels L1, L2 (times 2^(fs - 1)), clamped below at one (Real::one, 1/2 2^1); normalised
     // reals compare by exponent, then mantissa, and lead at e - 1.
-    wire [31:0] fs32 = {27'b0, fs}, ma32 = {27'b0, ma};
+    wire [31:0] fs32 = {27'b0, fs_r}, ma32 = {27'b0, ma_r};
     wire [31:0] l1_e = e_add(r1_e, fs32 - 1), l2_e = e_add(r2_e, fs32 - 1);
     wire [WB-1:0] one = int_word(1, M - 1);
     wire c1_one = real_cmp(r1, l1_e, one, 1) == 2'b01, c2_one = real_cmp(r2, l2_e, one, 1) == 2'b01;
@@ -138,8 +148,8 @@ module fp_assembly #(parameter WB = 32) (
 
     // step = plain(lambda1 r1_i 2^-N).
     wire [31:0] step_e = e_add(r1_e, -probes);
-    wire [WB:0] s0 = plain(pow2(mul(r1, major[0 +: WB]), -3), step_e);
-    wire [WB:0] s1 = plain(pow2(mul(r1, major[WB +: WB]), -3), step_e);
+    wire [WB:0] s0 = plain(pow2(mul(r1, major_r[0 +: WB]), -3), step_e);
+    wire [WB:0] s1 = plain(pow2(mul(r1, major_r[WB +: WB]), -3), step_e);
     assign step = {s1[WB-1:0], s0[WB-1:0]};
     //             lod_clamped  aniso_clamped                    saturated
     assign flags = {1'b0, lod_clamped, aniso_clamped, 5'b0, s0[WB] | s1[WB]};

@@ -3,8 +3,12 @@
 // root @M, lambda1^2 = (a + c + q)/2 (a wide sum), det K from F's 2x2 minors (all six with
 // BUMP, else the first) normalised, squared and summed, lambda2^2 = min(lambda1^2,
 // max(0, det / lambda1^2)); r1 from the T-entry table (Table::major), (0, 1) and isotropic
-// when the pair is zero.
-module fp_eigen #(parameter WB = 32, BUMP = 1, T = 10) (
+// when the pair is zero. PIPE = 1: the root and the quotient pipelined (mx_sqrt, mx_quot),
+// every output eigen_clocks(PIPE) clocks after f (mx_functions.vh); PIPE = 0: combinational.
+module fp_eigen #(parameter WB = 32, BUMP = 1, T = 10, PIPE = 0) (
+    /* verilator lint_off UNUSEDSIGNAL */  // PIPE = 0 reads no clock
+    input             clk,
+    /* verilator lint_on UNUSEDSIGNAL */
     input  [8*WB-1:0] f_m,
     input  [31:0]     f_e,
     output [3*WB-1:0] k_m,
@@ -19,6 +23,8 @@ module fp_eigen #(parameter WB = 32, BUMP = 1, T = 10) (
     `include "mx_functions.vh"
     localparam COLS = BUMP ? 4 : 2;
     localparam MINORS = BUMP ? 6 : 1;
+    // The root and lambda1^2 at clock R (suffix _r), the ratio and every output at R + Q (_o).
+    localparam integer R = root_clocks(PIPE), Q = quot_clocks(PIPE);
 
     // ---- core/src/table.rs in i128: sin (or cos) of num * 45 / (T - 1) degrees in Q62
     // (angle_q62, sin_cos_q62's 24 Taylor terms with floor shifts and truncating divisions,
@@ -79,7 +85,9 @@ module fp_eigen #(parameter WB = 32, BUMP = 1, T = 10) (
         end
     end
     wire [31:0] ke = e_add(f_e, f_e);
-    mx_normalise #(.WB(WB), .N(3), .FRAC(2 * M)) k_norm (.a({c, b, a}), .e(ke), .m(k_m), .m_e(k_e));
+    wire [3*WB-1:0] k_m_c;
+    wire [31:0] k_e_c;
+    mx_normalise #(.WB(WB), .N(3), .FRAC(2 * M)) k_norm (.a({c, b, a}), .e(ke), .m(k_m_c), .m_e(k_e_c));
 
     // ---- the pair (d, b2) = ((c - a)/2, b), q, lambda1^2 ----
     wire [2*WB-1:0] pair;
@@ -87,13 +95,19 @@ module fp_eigen #(parameter WB = 32, BUMP = 1, T = 10) (
     mx_normalise #(.WB(WB), .N(2), .FRAC(2 * M)) pair_norm (.a({b, pow2(c - a, -1)}), .e(e_add(ke, 1)), .m(pair),
                                                             .m_e(pair_e));
     wire [WB-1:0] d = pair[0 +: WB], b2 = pair[WB +: WB];
-    wire [WB-1:0] q = sqrt(mul(d, d) + mul(b2, b2));
+    wire [WB-1:0] q;
+    mx_sqrt #(.WB(WB), .STEP(root_step(PIPE))) q_root (.clk(clk), .a(mul(d, d) + mul(b2, b2)), .root(q));
+    wire [A-1:0] c_r, a_r;
+    wire [31:0] pair_e_r, ke_r;
+    fp_delay #(.W(2*A+64), .N(R)) to_root (.clk(clk), .d({c, a, pair_e, ke}), .q({c_r, a_r, pair_e_r, ke_r}));
     wire [A-1:0] l1_sum;
     wire [31:0] l1_sum_e;
-    mx_sum #(.WB(WB), .N(3)) l1_terms (.a({widen(q) << (M - 3), pow2(c, -3), pow2(a, -3)}), .e({pair_e, ke, ke}),
-                                       .s(l1_sum), .s_e(l1_sum_e));
-    mx_normalise #(.WB(WB), .N(1), .FRAC(TF)) l1_norm (.a(l1_sum), .e(e_add(l1_sum_e, -1)), .m(l1sq_m),
-                                                      .m_e(l1sq_e));
+    mx_sum #(.WB(WB), .N(3)) l1_terms (.a({widen(q) << (M - 3), pow2(c_r, -3), pow2(a_r, -3)}),
+                                       .e({pair_e_r, ke_r, ke_r}), .s(l1_sum), .s_e(l1_sum_e));
+    wire [WB-1:0] l1sq_m_r;
+    wire [31:0] l1sq_e_r;
+    mx_normalise #(.WB(WB), .N(1), .FRAC(TF)) l1_norm (.a(l1_sum), .e(e_add(l1_sum_e, -1)), .m(l1sq_m_r),
+                                                      .m_e(l1sq_e_r));
 
     // ---- det K and lambda2^2 ----
     function [A-1:0] minor;
@@ -121,10 +135,14 @@ module fp_eigen #(parameter WB = 32, BUMP = 1, T = 10) (
     wire [WB-1:0] det_m;
     wire [31:0] det_e;
     mx_normalise #(.WB(WB), .N(1), .FRAC(2 * M)) det_norm (.a(mn_sq), .e(e_add(mn_e, mn_e)), .m(det_m), .m_e(det_e));
-    wire [WB-1:0] ratio_m;
-    wire [31:0] ratio_e;
-    mx_normalise #(.WB(WB), .N(1), .FRAC(M)) ratio_norm (.a(widen(quot(widen(det_m) << M, l1sq_m))),
-                                                        .e(e_sub(det_e, l1sq_e)), .m(ratio_m), .m_e(ratio_e));
+    wire [WB-1:0] det_m_r, ratio_q, ratio_m;
+    wire [31:0] ratio_e, det_e_o;
+    fp_delay #(.W(WB), .N(R)) det_to_quotient (.clk(clk), .d(det_m), .q(det_m_r));
+    mx_quot #(.WB(WB), .STEP(quot_step(PIPE))) ratio (.clk(clk), .n(widen(det_m_r) << M), .d(l1sq_m_r), .q(ratio_q));
+    fp_delay #(.W(32), .N(R + Q)) det_to_ratio (.clk(clk), .d(det_e), .q(det_e_o));
+    fp_delay #(.W(WB+32), .N(Q)) l1_to_ratio (.clk(clk), .d({l1sq_m_r, l1sq_e_r}), .q({l1sq_m, l1sq_e}));
+    mx_normalise #(.WB(WB), .N(1), .FRAC(M)) ratio_norm (.a(widen(ratio_q)), .e(e_sub(det_e_o, l1sq_e)), .m(ratio_m),
+                                                        .m_e(ratio_e));
     wire [WB-1:0] pos_m = ratio_m[WB-1] ? {WB{1'b0}} : ratio_m;
     wire [31:0] pos_e = ratio_m[WB-1] ? 32'd0 : ratio_e;
     wire above = real_cmp(pos_m, pos_e, l1sq_m, l1sq_e) == 2'b10;
@@ -160,6 +178,9 @@ module fp_eigen #(parameter WB = 32, BUMP = 1, T = 10) (
     wire d_nonneg = !d[WB-1];
     wire [WB-1:0] sin_a = (b2[WB-1] == d_nonneg && b2 != 0) ? -sin_j : sin_j;
     wire isotropic = pair == 0;
-    assign major = isotropic ? {int_word(1, M), {WB{1'b0}}} : d_nonneg ? {cos_j, sin_a} : {-sin_a, cos_j};
-    assign flags = {3'b0, isotropic, 5'b0};  // isotropic
+    wire [2*WB-1:0] major_c = isotropic ? {int_word(1, M), {WB{1'b0}}} : d_nonneg ? {cos_j, sin_a} : {-sin_a, cos_j};
+    wire isotropic_o;
+    fp_delay #(.W(5*WB+33), .N(R + Q)) to_ratio (.clk(clk), .d({k_m_c, k_e_c, major_c, isotropic}),
+                                                 .q({k_m, k_e, major, isotropic_o}));
+    assign flags = {3'b0, isotropic_o, 5'b0};  // isotropic
 endmodule

@@ -1,8 +1,9 @@
-// The footprint unit for an FPGA clock: fp_datapath with a register after every stage and an
-// AXI4-Stream-style handshake. A fragment is taken when in_valid && in_ready at a rising
-// edge of clk and its footprint offered (out_valid, held with the outputs until out_ready)
-// from LATENCY = 12 clocks later (the manifest's "pipe_latency_cycles"), in order, one
-// fragment per clock (II = 1) while out_ready stays high. The datapath never stalls: its
+// The footprint unit for an FPGA clock: fp_datapath with a register after every stage, its
+// operators pipelined, and an AXI4-Stream-style handshake. A fragment is taken when in_valid
+// && in_ready at a rising edge of clk and its footprint offered (out_valid, held with the
+// outputs until out_ready) from LATENCY clocks later (the datapath's S_OUT and one into the
+// FIFO; the manifest's "pipe_latency_cycles"), in order, one fragment per clock (II = 1) while
+// out_ready stays high. The datapath never stalls: its
 // results enter a FIFO that holds every fragment in flight, and in_ready is low only while
 // the fragments taken and not yet delivered would overfill it. rst (synchronous, high)
 // empties the pipe. Ports: the fields of unit.hex (hdl-tests/INTERFACE.md) and the handshake.
@@ -16,9 +17,13 @@ module fp_pipe #(parameter WB = 32, CURVATURE = 1, BUMP = 1, ROTATION = 1, T = 1
     input             out_ready,
     `include "fp_outputs.vh"
 );
+    `include "mx_functions.vh"
+    localparam integer SP = 1;
+    `include "fp_schedule.vh"
     localparam integer OUT_W = `FP_FOOTPRINT_W;
+    localparam integer LATENCY = S_OUT + 1;
     // 2^FIFO_LOG2 >= LATENCY + 1 entries: a full-rate stream never waits on in_ready.
-    localparam integer FIFO_LOG2 = 4;
+    localparam integer FIFO_LOG2 = $clog2(LATENCY + 1);
     wire take = in_valid && in_ready;
     wire give = out_valid && out_ready;
     wire done_valid;

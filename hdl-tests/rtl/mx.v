@@ -118,8 +118,10 @@ module mx_add_groups #(parameter WB = 32, N = 3) (
 endmodule
 
 // wide::sqrt of a nonnegative term (a, e): normalised to m 2^(k - M), the radicand m 2^M
-// (k even) or m 2^(M+1) (k odd), its floor root with exponent (k - odd) / 2, normalised.
-module mx_wide_sqrt #(parameter WB = 32) (
+// (k even) or m 2^(M+1) (k odd), its floor root (mx_sqrt, STEP digits per clock) with
+// exponent (k - odd) / 2, normalised; clocks(WB, STEP) clocks from (a, e) to (m, m_e).
+module mx_wide_sqrt #(parameter WB = 32, STEP = 0) (
+    input             clk,
     input  [2*WB-1:0] a,
     input  [31:0]     e,
     output [WB-1:0]   m,
@@ -129,7 +131,65 @@ module mx_wide_sqrt #(parameter WB = 32) (
     wire [WB-1:0] n;
     wire [31:0] k;
     mx_normalise #(.WB(WB), .N(1), .FRAC(TF)) norm (.a(a), .e(e), .m(n), .m_e(k));
-    wire [WB-1:0] root = sqrt(widen(n) << (M + {31'b0, k[0]}));
-    wire [31:0] half = {k[31], k[31:1]};  // (k - odd) / 2
+    wire [WB-1:0] root;
+    mx_sqrt #(.WB(WB), .STEP(STEP)) digits (.clk(clk), .a(widen(n) << (M + {31'b0, k[0]})), .root(root));
+    wire [30:0] k_root;  // k's bits above the odd one, at the root
+    fp_delay #(.W(31), .N(clocks(WB, STEP))) k_to_root (.clk(clk), .d(k[31:1]), .q(k_root));
+    wire [31:0] half = {k_root[30], k_root};  // (k - odd) / 2
     mx_normalise #(.WB(WB), .N(1), .FRAC(M)) renorm (.a(widen(root)), .e(half), .m(m), .m_e(m_e));
+endmodule
+
+// mx_functions.vh's sqrt (Num::sqrt, WB root_digits) with a register after every STEP digits
+// and after the last (STEP = 0: combinational), so the root of a arrives clocks(WB, STEP)
+// clocks later.
+module mx_sqrt #(parameter WB = 32, STEP = 0) (
+    /* verilator lint_off UNUSEDSIGNAL */  // STEP = 0 reads no clock
+    input             clk,
+    /* verilator lint_on UNUSEDSIGNAL */
+    input  [2*WB-1:0] a,
+    output [WB-1:0]   root
+);
+    `include "mx_functions.vh"
+    localparam integer C = clocks(WB, STEP);
+    generate
+        if (C == 0) begin : combinational
+            assign root = sqrt(a);
+        end else begin : pipelined
+            reg [SQW-1:0] state [1:C];  // after clock c's digits
+            always @(posedge clk) state[1] <= root_digits(root_start(a), group(0, WB, STEP));
+            genvar c;
+            for (c = 1; c < C; c = c + 1) begin : clock
+                always @(posedge clk) state[c+1] <= root_digits(state[c], group(c, WB, STEP));
+            end
+            assign root = root_end(state[C]);
+        end
+    endgenerate
+endmodule
+
+// mx_functions.vh's quot (Num::quotient, A quot_digits) with a register after every STEP digits
+// and after the last (STEP = 0: combinational), so the quotient arrives clocks(A, STEP) clocks
+// later.
+module mx_quot #(parameter WB = 32, STEP = 0) (
+    /* verilator lint_off UNUSEDSIGNAL */  // STEP = 0 reads no clock
+    input             clk,
+    /* verilator lint_on UNUSEDSIGNAL */
+    input  [2*WB-1:0] n,
+    input  [WB-1:0]   d,
+    output [WB-1:0]   q
+);
+    `include "mx_functions.vh"
+    localparam integer C = clocks(A, STEP);
+    generate
+        if (C == 0) begin : combinational
+            assign q = quot(n, d);
+        end else begin : pipelined
+            reg [QW-1:0] state [1:C];  // after clock c's digits
+            always @(posedge clk) state[1] <= quot_digits(quot_start(n, d), group(0, A, STEP));
+            genvar c;
+            for (c = 1; c < C; c = c + 1) begin : clock
+                always @(posedge clk) state[c+1] <= quot_digits(state[c], group(c, A, STEP));
+            end
+            assign q = quot_end(state[C]);
+        end
+    endgenerate
 endmodule

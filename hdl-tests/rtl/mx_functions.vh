@@ -10,10 +10,13 @@
 /* verilator lint_off VARHIDDEN */
 /* verilator lint_off UNUSEDSIGNAL */
 /* verilator lint_off UNUSEDPARAM */
-localparam integer A = 2 * WB;      // Num::Acc bits
-localparam integer M = WB - 2;      // mantissa point (mantissa_frac)
-localparam integer TF = 2 * M - 3;  // wide point (t_frac)
-localparam integer P = WB - 6;      // plain-output point (p_frac)
+localparam integer A = 2 * WB;                // Num::Acc bits
+localparam integer M = WB - 2;                // mantissa point (mantissa_frac)
+localparam integer TF = 2 * M - 3;            // wide point (t_frac)
+localparam integer P = WB - 6;                // plain-output point (p_frac)
+localparam integer RR = WB + 2;               // a root's remainder bits (root_digit)
+localparam integer SQW = 1 + A + RR + WB;     // a root's state bits (root_start)
+localparam integer QW = 2 + WB + A + 2 * WB;  // a quotient's state bits (quot_start)
 /* verilator lint_on UNUSEDPARAM */
 
 // Exponent::plus / add (i32::saturating_add) and i32::saturating_sub.
@@ -79,14 +82,23 @@ function [A-1:0] shr;
     shr = $signed(a) >>> ((k > A - 1) ? A - 1 : k);
 endfunction
 
-// The position of the leading one of an unsigned accumulator, -1 for 0.
+// The position of the leading one of an unsigned accumulator, -1 for 0: a binary search,
+// log2 A levels deep (is there a one in the upper half of the window? then it is the window).
 function [31:0] msb;
     input [A-1:0] x;
-    integer b;
+    reg [A-1:0] w;
+    integer s;
     begin
-        msb = -1;
-        for (b = 0; b < A; b = b + 1)
-            if (x[b]) msb = b;
+        w = x;
+        msb = 0;
+        for (s = 1 << ($clog2(A) - 1); s >= 1; s = s / 2)
+            if ((w >> s) != 0) begin
+                msb = msb | s;  // s is a bit of its own
+                w = w >> s;
+            end else begin
+                w = w & ~({A{1'b1}} << s);  // zero above s either way: the next level reads s bits
+            end
+        if (x == 0) msb = -1;
     end
 endfunction
 
@@ -96,37 +108,141 @@ function [31:0] lead;
     lead = msb(a ^ {A{a[A-1]}});
 endfunction
 
-// Num::sqrt: floor(sqrt(a)) digit by digit (two radicand bits per root bit), 0 for a <= 0.
-function [WB-1:0] sqrt;
+// Num::sqrt: floor(sqrt(a)) digit by digit, two radicand bits per root bit, 0 for a <= 0.
+// The state {positive, radicand bits left, rem, root} (SQW bits): a > 0, a's bits not yet
+// taken (the next two on top), the remainder (rem <= 2 root throughout, so RR = WB + 2 bits
+// hold it) and the root so far.
+function [SQW-1:0] root_start;
     input [A-1:0] a;
-    reg [A+1:0] rem, trial;
-    integer b;
+    root_start = {$signed(a) > 0, a, {RR+WB{1'b0}}};
+endfunction
+// One digit: the next two radicand bits into rem, 4 root + 1 subtracted when it fits.
+function [SQW-1:0] root_digit;
+    input [SQW-1:0] state;
+    reg [A-1:0] left;
+    reg [RR-1:0] rem, trial;
+    reg [WB-1:0] root;
     begin
-        rem = 0;
-        sqrt = 0;
-        for (b = WB - 1; b >= 0; b = b - 1) begin
-            rem = {rem[A-1:0], a[2*b +: 2]};
-            trial = {{(A - WB){1'b0}}, sqrt, 2'b01};
-            sqrt = sqrt << 1;
-            if (rem >= trial) begin
-                rem = rem - trial;
-                sqrt[0] = 1'b1;
-            end
+        {left, rem, root} = state[SQW-2:0];
+        rem = {rem[RR-3:0], left[A-1 -: 2]};
+        trial = {root, 2'b01};
+        root = root << 1;
+        if (rem >= trial) begin
+            rem = rem - trial;
+            root[0] = 1'b1;
         end
-        if ($signed(a) <= 0) sqrt = 0;
+        root_digit = {state[SQW-1], left << 2, rem, root};
     end
 endfunction
+// `count` digits.
+function [SQW-1:0] root_digits;
+    input [SQW-1:0] state;
+    input integer count;
+    integer k;
+    begin
+        root_digits = state;
+        for (k = 0; k < count; k = k + 1) root_digits = root_digit(root_digits);
+    end
+endfunction
+// The root of the state after the last digit.
+function [WB-1:0] root_end;
+    input [SQW-1:0] state;
+    root_end = state[SQW-1] ? state[WB-1:0] : {WB{1'b0}};
+endfunction
+function [WB-1:0] sqrt;
+    input [A-1:0] a;
+    sqrt = root_end(root_digits(root_start(a), WB));
+endfunction
 
-// Num::quotient of Num::divisor(d): trunc(n / d) (i.e. checked_div: 0 for d = 0 and for
-// the one overflowing quotient).
+// Num::quotient of Num::divisor(d): trunc(n / d) (i.e. checked_div: 0 for d = 0 and for the
+// one overflowing quotient, whose low WB bits are 0), as the magnitudes divided digit by digit.
+// The state {zero, negative, dm, dividend bits left, rem, q} (QW bits): d = 0, the signs
+// differ, |d|, |n| (its next bit on top), rem < |d| (WB bits) and the quotient's low WB bits.
+function [QW-1:0] quot_start;
+    input [A-1:0] n;
+    input [WB-1:0] d;
+    quot_start = {d == 0, n[A-1] ^ d[WB-1], d[WB-1] ? -d : d, n[A-1] ? -n : n, {2*WB{1'b0}}};
+endfunction
+// One digit of the restoring division: the next dividend bit into rem, d subtracted when it fits.
+function [QW-1:0] quot_digit;
+    input [QW-1:0] state;
+    reg [WB-1:0] dm, rem, q;
+    reg [A-1:0] left;
+    reg [WB:0] r;
+    begin
+        {dm, left, rem, q} = state[QW-3:0];
+        r = {rem, left[A-1]};
+        q = q << 1;
+        if (r >= {1'b0, dm}) begin
+            r = r - {1'b0, dm};
+            q[0] = 1'b1;
+        end
+        quot_digit = {state[QW-1 -: 2], dm, left << 1, r[WB-1:0], q};
+    end
+endfunction
+// `count` digits.
+function [QW-1:0] quot_digits;
+    input [QW-1:0] state;
+    input integer count;
+    integer k;
+    begin
+        quot_digits = state;
+        for (k = 0; k < count; k = k + 1) quot_digits = quot_digit(quot_digits);
+    end
+endfunction
+// The quotient's low WB bits of the state after the last digit, signed.
+function [WB-1:0] quot_end;
+    input [QW-1:0] state;
+    quot_end = state[QW-1] ? {WB{1'b0}} : state[QW-2] ? -state[WB-1:0] : state[WB-1:0];
+endfunction
 function [WB-1:0] quot;
     input [A-1:0] n;
     input [WB-1:0] d;
-    reg [A-1:0] q;
-    begin
-        q = (d == 0 || (n == {1'b1, {(A - 1){1'b0}}} && d == {WB{1'b1}})) ? 0 : $signed(n) / $signed(widen(d));
-        quot = q[WB-1:0];
-    end
+    quot = quot_end(quot_digits(quot_start(n, d), A));
+endfunction
+
+// fp_pipe's operators (mx_sqrt, mx_quot): digits per clock when pipelined (pipe = 1), 0
+// (combinational) otherwise; a register after every step digits and after the last.
+localparam integer ROOT_STEP = 1, QUOT_STEP = 1;
+function integer root_step;
+    input integer pipe;
+    root_step = (pipe != 0) ? ROOT_STEP : 0;
+endfunction
+function integer quot_step;
+    input integer pipe;
+    quot_step = (pipe != 0) ? QUOT_STEP : 0;
+endfunction
+// Clocks of `digits` digits at `step` per clock, and the digits of clock c (from 0).
+function integer clocks;
+    input integer digits, step;
+    clocks = (step == 0) ? 0 : (digits + step - 1) / step;
+endfunction
+function integer group;
+    input integer c, digits, step;
+    group = (digits - c * step < step) ? digits - c * step : step;
+endfunction
+// mx_sqrt's clocks (WB digits) and mx_quot's (A digits).
+function integer root_clocks;
+    input integer pipe;
+    root_clocks = clocks(WB, root_step(pipe));
+endfunction
+function integer quot_clocks;
+    input integer pipe;
+    quot_clocks = clocks(A, quot_step(pipe));
+endfunction
+// The clocks of the stages with operators inside (fp_schedule.vh): frame's roots, then e1's
+// quotients, then e2's; eigen's root, then its quotient; assembly's roots (mx_wide_sqrt).
+function integer frame_clocks;
+    input integer pipe;
+    frame_clocks = root_clocks(pipe) + 2 * quot_clocks(pipe);
+endfunction
+function integer eigen_clocks;
+    input integer pipe;
+    eigen_clocks = root_clocks(pipe) + quot_clocks(pipe);
+endfunction
+function integer assembly_clocks;
+    input integer pipe;
+    assembly_clocks = root_clocks(pipe);
 endfunction
 
 // Num::int: (i << frac) as a word.
