@@ -155,13 +155,16 @@ module mx_sqrt #(parameter WB = 32, STEP = 0) (
         if (C == 0) begin : combinational
             assign root = sqrt(a);
         end else begin : pipelined
-            reg [SQW-1:0] state [1:C];  // after clock c's digits
-            always @(posedge clk) state[1] <= root_digits(root_start(a), group(0, WB, STEP));
-            genvar c;
-            for (c = 1; c < C; c = c + 1) begin : clock
-                always @(posedge clk) state[c+1] <= root_digits(state[c], group(c, WB, STEP));
+            // The state after clock c's digits at [c*SQW +: SQW] (c = 0 .. C-1), and its next value.
+            reg [C*SQW-1:0] state, next;
+            integer c;
+            always @* begin
+                next[0 +: SQW] = root_digits(root_start(a), group(0, WB, STEP));
+                for (c = 1; c < C; c = c + 1)
+                    next[c*SQW +: SQW] = root_digits(state[(c-1)*SQW +: SQW], group(c, WB, STEP));
             end
-            assign root = root_end(state[C]);
+            always @(posedge clk) state <= next;
+            assign root = root_end(state[(C-1)*SQW +: SQW]);
         end
     endgenerate
 endmodule
@@ -183,13 +186,16 @@ module mx_quot #(parameter WB = 32, STEP = 0) (
         if (C == 0) begin : combinational
             assign q = quot(n, d);
         end else begin : pipelined
-            reg [QW-1:0] state [1:C];  // after clock c's digits
-            always @(posedge clk) state[1] <= quot_digits(quot_start(n, d), group(0, A, STEP));
-            genvar c;
-            for (c = 1; c < C; c = c + 1) begin : clock
-                always @(posedge clk) state[c+1] <= quot_digits(state[c], group(c, A, STEP));
+            // The state after clock c's digits at [c*QW +: QW] (c = 0 .. C-1), and its next value.
+            reg [C*QW-1:0] state, next;
+            integer c;
+            always @* begin
+                next[0 +: QW] = quot_digits(quot_start(n, d), group(0, A, STEP));
+                for (c = 1; c < C; c = c + 1)
+                    next[c*QW +: QW] = quot_digits(state[(c-1)*QW +: QW], group(c, A, STEP));
             end
-            assign q = quot_end(state[C]);
+            always @(posedge clk) state <= next;
+            assign q = quot_end(state[(C-1)*QW +: QW]);
         end
     endgenerate
 endmodule
