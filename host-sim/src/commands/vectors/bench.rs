@@ -5,7 +5,7 @@
 //! bench of the set with the set's parameters and vector counts and fails unless all pass.
 
 use super::fields::Field;
-use super::{VectorsError, PIPE_LATENCY, UNIT};
+use super::{pipe_latency, VectorsError, UNIT};
 use footprint_core::{EffectSet, StageKind};
 
 /// The top of a set's benches: its file and module.
@@ -254,7 +254,7 @@ pub(super) fn pipe_parameters(set: &SetParameters, latency: u32) -> Vec<(&'stati
 /// every fragment must come out once, in order, equal to its vector, and nothing else.
 pub(super) fn pipe_bench(fields: &[Field]) -> Result<String, VectorsError> {
     let Wiring { decls, drive, checks, mut conns } = wiring(&ports(UNIT, fields)?);
-    let params = pipe_parameters(&DEFAULTS, PIPE_LATENCY);
+    let params = pipe_parameters(&DEFAULTS, pipe_latency(DEFAULTS.word_bits, DEFAULTS.effects.bump));
     let handshake = ["clk", "rst", "in_valid", "in_ready", "out_valid", "out_ready"];
     conns.splice(0..0, handshake.iter().map(|n| format!(".{n}({n})")));
     let mut text = opening(PIPE, UNIT, " under random valid and ready stalls", &params);

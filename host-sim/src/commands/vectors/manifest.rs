@@ -5,7 +5,7 @@ use super::bench::{self, SetParameters, SET_TOP};
 use super::boundary::Side;
 use super::fields::{Kind, EXP_BITS};
 use super::record::Exported;
-use super::{Options, VectorsError, PIPE_LATENCY, UNIT, UNIT_LATENCY, UNREACHABLE};
+use super::{pipe_latency, Options, VectorsError, UNIT, UNIT_LATENCY, UNREACHABLE};
 use crate::imaging::{create_dir, write_atomic};
 use footprint_core::{EffectSet, Face, Flags, StageKind};
 use serde_json::{json, Value};
@@ -97,7 +97,12 @@ pub(super) fn write(
         }));
         if *stage == UNIT {
             put(&format!("tb_{}.v", bench::PIPE), &bench::pipe_bench(&file.fields)?)?;
-            pipe = Some((bench::PIPE, UNIT, file.count, bench::pipe_parameters(&set, PIPE_LATENCY)));
+            pipe = Some((
+                bench::PIPE,
+                UNIT,
+                file.count,
+                bench::pipe_parameters(&set, pipe_latency(set.word_bits, set.effects.bump)),
+            ));
         }
         benches.push((*stage, *stage, file.count, parameters));
     }
@@ -130,7 +135,7 @@ pub(super) fn write(
         "unrepresentable": ex.unrepresentable,
         "unreachable_flags": UNREACHABLE,
         "unit_latency_cycles": UNIT_LATENCY,
-        "pipe_latency_cycles": PIPE_LATENCY,
+        "pipe_latency_cycles": pipe_latency(set.word_bits, set.effects.bump),
         "pipe": pipe_json,
         "files": files,
         "stages": StageKind::ALL.map(StageKind::name),
