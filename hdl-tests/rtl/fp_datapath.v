@@ -2,7 +2,7 @@
 // ROTATION) and eigenvector table size T chosen at elaboration (a pipeline without an effect
 // contains no hardware for it). PIPE = 0: one combinational datapath (fp_unit registers its
 // outputs); PIPE = 1: a register after every stage and the operators inside the frame,
-// eigen and assembly stages pipelined (fp_schedule.vh: S_* the clock a stage's inputs arrive
+// face, eigen and assembly stages pipelined (fp_schedule.vh: S_* the clock a stage's inputs arrive
 // in, D_* the clock its outputs leave in; fp_delay takes each value to the clock that reads
 // it), the footprint of the inputs of clock c at the outputs in clock c + S_OUT, no stalls
 // (fp_pipe keeps the handshake). in_valid of clock c is out_valid of clock c + S_OUT (PIPE =
@@ -134,12 +134,12 @@ module fp_datapath #(parameter WB = 32, CURVATURE = 1, BUMP = 1, ROTATION = 1, T
     endgenerate
     fp_delay #(.W(3*WB+32), .N(S_FACE-S_DERIV)) to_face_select (.clk(clk), .d({ray_a_m, ray_a_e}),
                                                                      .q({ray_a_fa, ray_a_e_fa}));
-    fp_face #(.WB(WB)) select (.ray_m(ray_a_fa), .ray_e(ray_a_e_fa), .face(face_c), .uv(uv_c), .inv(inv),
+    fp_face #(.WB(WB), .PIPE(PIPE)) select (.clk(clk), .ray_m(ray_a_fa), .ray_e(ray_a_e_fa), .face(face_c), .uv(uv_c), .inv(inv),
                                .inv_e(inv_e), .flags(f_face));
     // J0's face and uv: to fp_jacobian (ROTATION) or to fp_project.
     localparam integer S_J0 = ROTATION ? S_JACOBIAN : S_TO_FACE;
-    fp_delay #(.W(3+2*WB), .N(S_J0-S_FACE)) face_to_j0 (.clk(clk), .d({face_c, uv_c}), .q({face_j0, uv_j0}));
-    fp_delay #(.W(WB+32), .N(S_FACTOR-S_FACE)) face_to_factor (.clk(clk), .d({inv, inv_e}),
+    fp_delay #(.W(3+2*WB), .N(S_J0-D_FACE)) face_to_j0 (.clk(clk), .d({face_c, uv_c}), .q({face_j0, uv_j0}));
+    fp_delay #(.W(WB+32), .N(S_FACTOR-D_FACE)) face_to_factor (.clk(clk), .d({inv, inv_e}),
                                                                     .q({inv_fc, inv_e_fc}));
 
     // D's columns and (bump) M e1, M e2: each world-space derivative taken to the face, by
@@ -229,7 +229,7 @@ module fp_datapath #(parameter WB = 32, CURVATURE = 1, BUMP = 1, ROTATION = 1, T
     wire [31:0] k_e_ou, axes_e_ou;
     wire [WB-1:0] lod_ou;
     wire [4:0] probes_ou;
-    fp_delay #(.W(3+2*WB+9), .N(S_OUT-S_FACE)) face_to_out (.clk(clk), .d({face_c, uv_c, f_face}),
+    fp_delay #(.W(3+2*WB+9), .N(S_OUT-D_FACE)) face_to_out (.clk(clk), .d({face_c, uv_c, f_face}),
                                                                  .q({face_ou, uv_ou, f_face_ou}));
     fp_delay #(.W(5*WB+32+9), .N(S_OUT-D_EIGEN)) eigen_to_out (.clk(clk), .d({k_m_c, k_e_c, major_c, f_eigen}),
                                                                     .q({k_m_ou, k_e_ou, major_ou, f_eigen_ou}));

@@ -231,10 +231,15 @@ function integer quot_clocks;
     quot_clocks = clocks(A, quot_step(pipe));
 endfunction
 // The clocks of the stages with operators inside (fp_schedule.vh): frame's roots, then e1's
-// quotients, then e2's; eigen's root, then its quotient; assembly's roots (mx_wide_sqrt).
+// quotients, then e2's; face's reciprocal; eigen's root, then its quotient; assembly's roots
+// (mx_wide_sqrt).
 function integer frame_clocks;
     input integer pipe;
     frame_clocks = root_clocks(pipe) + 2 * quot_clocks(pipe);
+endfunction
+function integer face_clocks;
+    input integer pipe;
+    face_clocks = quot_clocks(pipe);
 endfunction
 function integer eigen_clocks;
     input integer pipe;
