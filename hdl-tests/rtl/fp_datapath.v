@@ -2,7 +2,7 @@
 // ROTATION) and eigenvector table size T chosen at elaboration (a pipeline without an effect
 // contains no hardware for it). PIPE = 0: one combinational datapath (fp_unit registers its
 // outputs); PIPE = 1: a register after every stage and the operators inside the frame,
-// face, eigen and assembly stages pipelined (fp_schedule.vh: S_* the clock a stage's inputs arrive
+// face, factor, eigen and assembly stages pipelined (fp_schedule.vh: S_* the clock a stage's inputs arrive
 // in, D_* the clock its outputs leave in; fp_delay takes each value to the clock that reads
 // it), the footprint of the inputs of clock c at the outputs in clock c + S_OUT, no stalls
 // (fp_pipe keeps the handshake). in_valid of clock c is out_valid of clock c + S_OUT (PIPE =
@@ -198,10 +198,10 @@ module fp_datapath #(parameter WB = 32, CURVATURE = 1, BUMP = 1, ROTATION = 1, T
     wire [2*WB-1:0] major_c, major_as, axes_m_c, step_c;
     wire [4:0] probes_c, fs_as, ma_as;
     wire [8:0] f_eigen, f_assembly;
-    fp_factor #(.WB(WB), .BUMP(BUMP)) factor (.inv(inv_fc), .inv_e(inv_e_fc), .d0_m(d0_m), .d0_e(d0_e),
+    fp_factor #(.WB(WB), .BUMP(BUMP), .PIPE(PIPE)) factor (.clk(clk), .inv(inv_fc), .inv_e(inv_e_fc), .d0_m(d0_m), .d0_e(d0_e),
         .d1_m(d1_m), .d1_e(d1_e), .rho_m(rho_fc), .rho_e(rho_e_fc), .me0_m(me0_m), .me0_e(me0_e), .me1_m(me1_m),
         .me1_e(me1_e), .rough_m(rough_fc), .rough_e(rough_e_fc), .n_len(n_len_fc), .f_m(f_m), .f_e(f_e));
-    fp_delay #(.W(8*WB+32), .N(S_EIGEN-S_FACTOR)) factor_to_eigen (.clk(clk), .d({f_m, f_e}),
+    fp_delay #(.W(8*WB+32), .N(S_EIGEN-D_FACTOR)) factor_to_eigen (.clk(clk), .d({f_m, f_e}),
                                                                         .q({f_m_ei, f_e_ei}));
     fp_eigen #(.WB(WB), .BUMP(BUMP), .T(T), .PIPE(PIPE)) eigen (.clk(clk), .f_m(f_m_ei), .f_e(f_e_ei), .k_m(k_m_c), .k_e(k_e_c),
         .l1sq_m(l1sq_m), .l1sq_e(l1sq_e), .l2sq_m(l2sq_m), .l2sq_e(l2sq_e), .major(major_c), .flags(f_eigen));

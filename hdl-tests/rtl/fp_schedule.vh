@@ -6,6 +6,6 @@
 localparam integer S_FRAME = SP, D_FRAME = S_FRAME + (BUMP ? frame_clocks(SP) : 0);
 localparam integer S_NORMAL = D_FRAME + SP, S_REFLECT = S_NORMAL + SP, S_DERIV = S_REFLECT + SP, S_FACE = S_DERIV + SP;
 localparam integer D_FACE = S_FACE + face_clocks(SP), S_JACOBIAN = D_FACE + SP, S_TO_FACE = S_JACOBIAN + SP, S_FACTOR = S_TO_FACE + SP;
-localparam integer S_EIGEN = S_FACTOR + SP, D_EIGEN = S_EIGEN + eigen_clocks(SP);
+localparam integer D_FACTOR = S_FACTOR + factor_clocks(SP, BUMP), S_EIGEN = D_FACTOR + SP, D_EIGEN = S_EIGEN + eigen_clocks(SP);
 localparam integer S_ASSEMBLY = D_EIGEN + SP, D_ASSEMBLY = S_ASSEMBLY + assembly_clocks(SP), S_OUT = D_ASSEMBLY + SP;
 /* verilator lint_on UNUSEDPARAM */

@@ -34,7 +34,8 @@ module mx_normalise #(parameter WB = 32, N = 3, FRAC = 2 * (WB - 2)) (
 endmodule
 
 // wide::common_exp and wide::aligned: the largest exponent among the nonzero terms (0 if
-// all are zero) and every term floor-shifted to it.
+// all are zero) and every term floor-shifted to it. The largest is found by a tree of
+// pairwise maxima (log2 N compares deep, not N).
 module mx_align #(parameter WB = 32, N = 2) (
     input      [N*2*WB-1:0] a,
     input      [N*32-1:0]   e,
@@ -42,17 +43,22 @@ module mx_align #(parameter WB = 32, N = 2) (
     output reg [31:0]       exp
 );
     `include "mx_functions.vh"
-    reg found;
+    // Term i's exponent and whether it is nonzero; after the pass of span s, slot i (i a
+    // multiple of 2s) holds the largest of terms i .. i + 2s - 1.
+    reg [N*32-1:0] top;
+    reg [N-1:0] found;
     reg [31:0] d;
-    integer i;
+    integer i, span;
     always @* begin
-        exp = 0;
-        found = 1'b0;
-        for (i = 0; i < N; i = i + 1)
-            if (a[i*A +: A] != 0 && (!found || $signed(e[i*32 +: 32]) > $signed(exp))) begin
-                exp = e[i*32 +: 32];
-                found = 1'b1;
-            end
+        top = e;
+        for (i = 0; i < N; i = i + 1) found[i] = a[i*A +: A] != 0;
+        for (span = 1; span < N; span = 2 * span)
+            for (i = 0; i + span < N; i = i + 2 * span)
+                if (found[i + span] && (!found[i] || $signed(top[(i+span)*32 +: 32]) > $signed(top[i*32 +: 32]))) begin
+                    top[i*32 +: 32] = top[(i+span)*32 +: 32];
+                    found[i] = 1'b1;
+                end
+        exp = found[0] ? top[0 +: 32] : 32'd0;
         for (i = 0; i < N; i = i + 1) begin
             d = e_sub(exp, e[i*32 +: 32]);
             aligned[i*A +: A] = shr(a[i*A +: A], d[31] ? 32'd0 : d);

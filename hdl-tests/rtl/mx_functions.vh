@@ -231,8 +231,8 @@ function integer quot_clocks;
     quot_clocks = clocks(A, quot_step(pipe));
 endfunction
 // The clocks of the stages with operators inside (fp_schedule.vh): frame's roots, then e1's
-// quotients, then e2's; face's reciprocal; eigen's root, then its quotient; assembly's roots
-// (mx_wide_sqrt).
+// quotients, then e2's; face's reciprocal; factor's levels; eigen's root, then its quotient;
+// assembly's roots (mx_wide_sqrt).
 function integer frame_clocks;
     input integer pipe;
     frame_clocks = root_clocks(pipe) + 2 * quot_clocks(pipe);
@@ -240,6 +240,12 @@ endfunction
 function integer face_clocks;
     input integer pipe;
     face_clocks = quot_clocks(pipe);
+endfunction
+// factor's levels (fp_factor): the bump's two more products, then the alignment, with a
+// register after each.
+function integer factor_clocks;
+    input integer pipe, bump;
+    factor_clocks = (pipe != 0) ? ((bump != 0) ? 4 : 3) : 0;
 endfunction
 function integer eigen_clocks;
     input integer pipe;
