@@ -3,8 +3,9 @@
 // power of two p <= max_aniso with p max(L2, 1) >= max(L1, 1) (aniso_clamped when none),
 // lod = log2 max(L2, L1 / max_aniso) (0 up to one texel, by Num::log2_mantissa; lod_clamped
 // at log2 face size), step = (lambda1 / N) r1 @P (pipeline::plain: floor, saturated beyond
-// 32); L = lambda face_size / 2. PIPE = 1: the roots pipelined (mx_wide_sqrt), every output
-// assembly_clocks(PIPE) clocks after the inputs (mx_functions.vh); PIPE = 0: combinational.
+// 32); L = lambda face_size / 2. PIPE = 1: the roots pipelined (mx_wide_sqrt) and a register
+// after each of the first three levels after them, every output assembly_clocks(PIPE) clocks
+// after the inputs (mx_functions.vh); PIPE = 0: combinational.
 module fp_assembly #(parameter WB = 32, PIPE = 0) (
     /* verilator lint_off UNUSEDSIGNAL */  // PIPE = 0 reads no clock
     input             clk,
@@ -107,49 +108,74 @@ module fp_assembly #(parameter WB = 32, PIPE = 0) (
     endfunction
 
     // The semi-axes (pipeline::assembly; Real::wide: a mantissa as a term @T), and the other
-    // inputs taken to them.
-    wire [WB-1:0] r1, r2;
-    wire [31:0] r1_e, r2_e;
+    // inputs taken to them. Four levels after the roots, a register after each of the first
+    // three (PIPE = 1): the roots' results; the texels, their clamps, the lod's argument, the
+    // step's products and the axes block; the probe count and the lod's log2; the step and
+    // the lod's clamp.
+    localparam integer L = (PIPE != 0) ? 1 : 0;
+    wire [WB-1:0] r1_0, r2_0, r1, r2;
+    wire [31:0] r1_e_0, r2_e_0, r1_e, r2_e;
     mx_wide_sqrt #(.WB(WB), .STEP(root_step(PIPE))) sqrt1 (.clk(clk), .a(widen(l1sq_m) << (TF - M)), .e(l1sq_e),
-                                                           .m(r1), .m_e(r1_e));
+                                                           .m(r1_0), .m_e(r1_e_0));
     mx_wide_sqrt #(.WB(WB), .STEP(root_step(PIPE))) sqrt2 (.clk(clk), .a(widen(l2sq_m) << (TF - M)), .e(l2sq_e),
-                                                           .m(r2), .m_e(r2_e));
+                                                           .m(r2_0), .m_e(r2_e_0));
+    fp_delay #(.W(2*WB+64), .N(L)) roots (.clk(clk), .d({r1_0, r1_e_0, r2_0, r2_e_0}), .q({r1, r1_e, r2, r2_e}));
     wire [2*WB-1:0] major_r;
     wire [4:0] fs_r, ma_r;
-    fp_delay #(.W(2*WB+10), .N(root_clocks(PIPE))) to_roots (.clk(clk), .d({major, fs, ma}), .q({major_r, fs_r, ma_r}));
+    fp_delay #(.W(2*WB+10), .N(root_clocks(PIPE) + L)) to_roots (.clk(clk), .d({major, fs, ma}),
+                                                                 .q({major_r, fs_r, ma_r}));
+    wire [2*WB-1:0] axes_m_r;
+    wire [31:0] axes_e_r;
     mx_block_of #(.WB(WB), .N(2)) axes (.a({widen(r2) << (TF - M), widen(r1) << (TF - M)}), .e({r2_e, r1_e}),
-                                        .m(axes_m), .m_e(axes_e));
+                                        .m(axes_m_r), .m_e(axes_e_r));
+    fp_delay #(.W(2*WB+32), .N(2*L)) axes_to_out (.clk(clk), .d({axes_m_r, axes_e_r}), .q({axes_m, axes_e}));
 
-    // Texels L1, L2 (times 2^(fs - 1)), clamped below at one (Real::one, 1/2 2^1); normalised
-    // reals compare by exponent, then mantissa, and lead at e - 1.
+    // Level 1. Texels L1, L2 (times 2^(fs - 1)), clamped below at one (Real::one, 1/2 2^1);
+    // normalised reals compare by exponent, then mantissa, and lead at e - 1.
     wire [31:0] fs32 = {27'b0, fs_r}, ma32 = {27'b0, ma_r};
     wire [31:0] l1_e = e_add(r1_e, fs32 - 1), l2_e = e_add(r2_e, fs32 - 1);
     wire [WB-1:0] one = int_word(1, M - 1);
     wire c1_one = real_cmp(r1, l1_e, one, 1) == 2'b01, c2_one = real_cmp(r2, l2_e, one, 1) == 2'b01;
-    wire [WB-1:0] c1 = c1_one ? one : r1, c2 = c2_one ? one : r2;
-    wire [31:0] c1_e = c1_one ? 32'd1 : l1_e, c2_e = c2_one ? 32'd1 : l2_e;
-    wire [31:0] k0_diff = e_sub(e_sub(c1_e, 1), e_sub(c2_e, 1));
-    wire [31:0] k0 = k0_diff[31] ? 32'd0 : k0_diff;
-    wire [31:0] k = (real_cmp(c2, e_add(c2_e, k0), c1, c1_e) == 2'b01) ? e_add(k0, 1) : k0;
-    wire aniso_clamped = $signed(k) > $signed(ma32);
-    wire [31:0] probes = aniso_clamped ? ma32 : k;
-    assign probes_log2 = probes[4:0];
-
     // lod = log2 max(L2, L1 / max_aniso) = e + log2 m of that real.
     wire [31:0] s1_e = e_add(l1_e, -ma32);
     wire arg_major = real_cmp(r2, l2_e, r1, s1_e) == 2'b01;
-    wire [WB-1:0] lm = arg_major ? r1 : r2;
-    wire [31:0] le = arg_major ? s1_e : l2_e;
-    wire [WB-1:0] fs_word = int_word(fs32, P);
-    wire [WB-1:0] log2 = int_word(le, P) + log2_mantissa(lm, log2_table);
-    wire above_one = real_cmp(lm, le, one, 1) == 2'b10;
-    wire lod_clamped = above_one && ($signed(le) > $signed(fs32 + 1) || $signed(log2) > $signed(fs_word));
-    assign lod = !above_one ? {WB{1'b0}} : lod_clamped ? fs_word : log2;
+    // step = plain(lambda1 r1_i 2^-N): the products.
+    wire [A-1:0] p0 = pow2(mul(r1, major_r[0 +: WB]), -3), p1 = pow2(mul(r1, major_r[WB +: WB]), -3);
+    wire [WB-1:0] c1, c2, lm;
+    wire [31:0] c1_e, c2_e, le, r1_e_2;
+    wire [A-1:0] p0_2, p1_2;
+    wire [4:0] fs_2, ma_2;
+    fp_delay #(.W(3*WB+4*32+2*A+10), .N(L)) level1 (.clk(clk),
+        .d({c1_one ? one : r1, c1_one ? 32'd1 : l1_e, c2_one ? one : r2, c2_one ? 32'd1 : l2_e,
+            arg_major ? r1 : r2, arg_major ? s1_e : l2_e, r1_e, p0, p1, fs_r, ma_r}),
+        .q({c1, c1_e, c2, c2_e, lm, le, r1_e_2, p0_2, p1_2, fs_2, ma_2}));
 
-    // step = plain(lambda1 r1_i 2^-N).
-    wire [31:0] step_e = e_add(r1_e, -probes);
-    wire [WB:0] s0 = plain(pow2(mul(r1, major_r[0 +: WB]), -3), step_e);
-    wire [WB:0] s1 = plain(pow2(mul(r1, major_r[WB +: WB]), -3), step_e);
+    // Level 2. N and its clamp; the lod's log2 and whether its real passes one.
+    wire [31:0] ma32_2 = {27'b0, ma_2};
+    wire [31:0] k0_diff = e_sub(e_sub(c1_e, 1), e_sub(c2_e, 1));
+    wire [31:0] k0 = k0_diff[31] ? 32'd0 : k0_diff;
+    wire [31:0] k = (real_cmp(c2, e_add(c2_e, k0), c1, c1_e) == 2'b01) ? e_add(k0, 1) : k0;
+    wire aniso_2 = $signed(k) > $signed(ma32_2);
+    wire [WB-1:0] log2_2 = int_word(le, P) + log2_mantissa(lm, log2_table);
+    wire above_2 = real_cmp(lm, le, one, 1) == 2'b10;
+    wire [31:0] probes, le_3, r1_e_3;
+    wire [WB-1:0] log2;
+    wire [A-1:0] p0_3, p1_3;
+    wire [4:0] fs_3;
+    wire aniso_clamped, above_one;
+    fp_delay #(.W(32+1+WB+1+2*32+2*A+5), .N(L)) level2 (.clk(clk),
+        .d({aniso_2 ? ma32_2 : k, aniso_2, log2_2, above_2, le, r1_e_2, p0_2, p1_2, fs_2}),
+        .q({probes, aniso_clamped, log2, above_one, le_3, r1_e_3, p0_3, p1_3, fs_3}));
+    assign probes_log2 = probes[4:0];
+
+    // Level 3. The lod, clamped at log2 face size; the step.
+    wire [31:0] fs32_3 = {27'b0, fs_3};
+    wire [WB-1:0] fs_word = int_word(fs32_3, P);
+    wire lod_clamped = above_one && ($signed(le_3) > $signed(fs32_3 + 1) || $signed(log2) > $signed(fs_word));
+    assign lod = !above_one ? {WB{1'b0}} : lod_clamped ? fs_word : log2;
+    wire [31:0] step_e = e_add(r1_e_3, -probes);
+    wire [WB:0] s0 = plain(p0_3, step_e);
+    wire [WB:0] s1 = plain(p1_3, step_e);
     assign step = {s1[WB-1:0], s0[WB-1:0]};
     //             lod_clamped  aniso_clamped                    saturated
     assign flags = {1'b0, lod_clamped, aniso_clamped, 5'b0, s0[WB] | s1[WB]};

@@ -232,7 +232,7 @@ function integer quot_clocks;
 endfunction
 // The clocks of the stages with operators inside (fp_schedule.vh): frame's roots, then e1's
 // quotients, then e2's; face's reciprocal; factor's levels; eigen's root, then its quotient;
-// assembly's roots (mx_wide_sqrt).
+// assembly's roots (mx_wide_sqrt) and three levels after them.
 function integer frame_clocks;
     input integer pipe;
     frame_clocks = root_clocks(pipe) + 2 * quot_clocks(pipe);
@@ -253,7 +253,7 @@ function integer eigen_clocks;
 endfunction
 function integer assembly_clocks;
     input integer pipe;
-    assembly_clocks = root_clocks(pipe);
+    assembly_clocks = root_clocks(pipe) + ((pipe != 0) ? 3 : 0);
 endfunction
 
 // Num::int: (i << frac) as a word.

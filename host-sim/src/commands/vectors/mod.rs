@@ -47,13 +47,14 @@ const UNIT_LATENCY: u32 = 1;
 /// full rate: a register after each of its 11 stages and one into its output FIFO, plus the
 /// digits of the pipelined operators (`hdl-tests/rtl/fp_schedule.vh`, one digit per clock:
 /// a root WB clocks, a quotient 2 WB): the face a quotient, factor a register after each of
-/// its levels (3, 4 with the bump), eigen a root and a quotient, assembly a root, and with the
-/// bump the frame a root and two quotients. The stall bench requires it.
+/// its levels (3, 4 with the bump), eigen a root and a quotient, assembly a root and a
+/// register after three of its levels, and with the bump the frame a root and two quotients.
+/// The stall bench requires it.
 fn pipe_latency(word_bits: u32, bump: bool) -> u32 {
     let (root, quotient) = (word_bits, 2 * word_bits);
     let frame = if bump { root + 2 * quotient } else { 0 };
     let factor = if bump { 4 } else { 3 };
-    12 + frame + quotient + factor + (root + quotient) + root
+    12 + frame + quotient + factor + (root + quotient) + (root + 3)
 }
 /// The whole unit's file and module (`unit.hex`, `fp_unit`), beside the core's stages.
 pub const UNIT: &str = "unit";
