@@ -112,7 +112,7 @@ module fp_assembly #(parameter WB = 32, PIPE = 0) (
     // three (PIPE = 1): the roots' results; the texels, their clamps, the lod's argument, the
     // step's products and the axes block; the probe count and the lod's log2; the step and
     // the lod's clamp.
-    localparam integer L = (PIPE != 0) ? 1 : 0;
+    localparam integer L = level_clocks(PIPE);
     wire [WB-1:0] r1_0, r2_0, r1, r2;
     wire [31:0] r1_e_0, r2_e_0, r1_e, r2_e;
     mx_wide_sqrt #(.WB(WB), .STEP(root_step(PIPE))) sqrt1 (.clk(clk), .a(widen(l1sq_m) << (TF - M)), .e(l1sq_e),

@@ -28,13 +28,15 @@ module fp_factor #(parameter WB = 32, BUMP = 1, PIPE = 0) (
     output [31:0]     f_e
 );
     `include "mx_functions.vh"
-    localparam integer L = (PIPE != 0) ? 1 : 0;  // registers per level
+    localparam integer L = level_clocks(PIPE);
     // Level 0: rho/|r_m| and its exponent; the aperture's columns wait for it.
     wire [WB-1:0] rho_inv;
     wire [31:0] re;
     wire [4*WB-1:0] d_1;
-    fp_delay #(.W(WB+32+4*WB), .N(L)) level0 (.clk(clk),
-        .d({narrow(pow2(mul(rho_m, inv), -M)), e_add(rho_e, inv_e), d1_m, d0_m}), .q({rho_inv, re, d_1}));
+    wire [31:0] d0_e_1, d1_e_1;
+    fp_delay #(.W(WB+32+4*WB+64), .N(L)) level0 (.clk(clk),
+        .d({narrow(pow2(mul(rho_m, inv), -M)), e_add(rho_e, inv_e), d1_m, d0_m, d1_e, d0_e}),
+        .q({rho_inv, re, d_1, d1_e_1, d0_e_1}));
     wire [8*A-1:0] terms;
     wire [8*32-1:0] exps;
     genvar row, i;
@@ -45,8 +47,6 @@ module fp_factor #(parameter WB = 32, BUMP = 1, PIPE = 0) (
             assign rho_d[(2*row)*A +: A] = pow2(mul(rho_inv, d_1[row*WB +: WB]), -2);
             assign rho_d[(2*row+1)*A +: A] = pow2(mul(rho_inv, d_1[2*WB + row*WB +: WB]), -2);
         end
-        wire [31:0] d0_e_1, d1_e_1;
-        fp_delay #(.W(64), .N(L)) aperture_exponents (.clk(clk), .d({d1_e, d0_e}), .q({d1_e_1, d0_e_1}));
         wire [4*A-1:0] rho_d_t;
         wire [63:0] rho_d_e_t;
         fp_delay #(.W(4*A+64), .N(BUMP ? 2*L : L)) aperture_to_terms (.clk(clk),

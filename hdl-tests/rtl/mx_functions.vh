@@ -243,9 +243,14 @@ function integer face_clocks;
 endfunction
 // factor's levels (fp_factor): the bump's two more products, then the alignment, with a
 // register after each.
+// Registers after each level of a stage pipelined level by level (factor, assembly).
+function integer level_clocks;
+    input integer pipe;
+    level_clocks = (pipe != 0) ? 1 : 0;
+endfunction
 function integer factor_clocks;
     input integer pipe, bump;
-    factor_clocks = (pipe != 0) ? ((bump != 0) ? 4 : 3) : 0;
+    factor_clocks = ((bump != 0) ? 4 : 3) * level_clocks(pipe);
 endfunction
 function integer eigen_clocks;
     input integer pipe;
@@ -253,7 +258,7 @@ function integer eigen_clocks;
 endfunction
 function integer assembly_clocks;
     input integer pipe;
-    assembly_clocks = root_clocks(pipe) + ((pipe != 0) ? 3 : 0);
+    assembly_clocks = root_clocks(pipe) + 3 * level_clocks(pipe);
 endfunction
 
 // Num::int: (i << frac) as a word.
